@@ -60,17 +60,18 @@ fn model_description() -> (String, String) {
     writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
     writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{PLACEHOLDER}" description="Converter-fed generator: power follows P* through a first-order lag, limited by min(P_max, T_max*omega); per unit on the plant's bases" generationTool="{tool}" variableNamingConvention="flat" numberOfEventIndicators="0">"#
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{PLACEHOLDER}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits and a speed guard; P_g follows the set-point through a first-order lag; per unit on the plant's bases" generationTool="{tool}" variableNamingConvention="flat" numberOfEventIndicators="0">"#
     )
     .unwrap();
     writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     )
     .unwrap();
     writeln!(w, "  <UnitDefinitions>").unwrap();
     writeln!(w, r#"    <Unit name="1"/>"#).unwrap();
     writeln!(w, r#"    <Unit name="s"><BaseUnit s="1"/></Unit>"#).unwrap();
+    writeln!(w, r#"    <Unit name="1/s"><BaseUnit s="-1"/></Unit>"#).unwrap();
     writeln!(w, "  </UnitDefinitions>").unwrap();
     writeln!(w, "  <LogCategories>").unwrap();
     for (name, description) in LOG_CATEGORIES {

@@ -158,7 +158,10 @@ def max_error(rows, reference, ref_dt):
 
 # VSHP (internal shaft) + Generator.fmu: the system of ssp/SystemStructure.ssd.
 PAIR_VSHP = {**S1_START, "shaft_model": 1, "P_g": P_G0}
-PAIR_GENERATOR = {"P_ref": P_G0, "P_step": P_G1 - P_G0, "t_step": T_STEP, "T_p": 0.1}
+# The converter's speed guard and ramp limit are off, so that the pair runs S1's
+# plain load step through the 0.1 s lag (the guard would hold the speed above 0.86).
+PAIR_GENERATOR = {"P_ref": P_G0, "P_step": P_G1 - P_G0, "t_step": T_STEP, "T_p": 0.1,
+                  "omega_trip": 0.0, "P_rate": 1e6}
 
 
 def fmu_pair(dt, t_end, zero_start=False, tolerance=None, vshp=FMU, generator=GENERATOR):

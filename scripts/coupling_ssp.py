@@ -28,6 +28,8 @@ PARAMETERS = {
     "generator.P_step": 0.4,
     "generator.t_step": 5.0,
     "generator.T_p": 0.1,
+    "generator.omega_trip": 0.0,  # speed guard off: S1's plain load step
+    "generator.P_rate": 1e6,      # ramp limit off
 }
 
 

@@ -1,24 +1,24 @@
-//! A converter-fed generator as an FMI 2.0 Co-Simulation FMU (Generator.fmu),
-//! for coupling with VSHP.fmu (internal shaft: VSHP owns the inertia).
+//! The converter of a variable speed unit (docs/model.md §13) as an FMI 2.0
+//! Co-Simulation FMU (Generator.fmu), for coupling with VSHP.fmu (internal
+//! shaft: VSHP owns the inertia) and a grid model.
 //!
-//! The converter's power follows the set-point P* through a first-order lag
-//! and is limited by the converter rating and the largest torque at the
-//! present speed:
-//!
-//! ```text
-//! T_p * dP_g/dt = min(P*(t), P_lim(omega)) - P_g,   P_lim = min(P_max, T_max*omega)
-//! P*(t) = P_ref + (t >= t_step ? P_step : 0)
-//! ```
-//!
-//! Per unit on the plant's bases (P_R, n_R). The model only computes; every
-//! FMI rule is checked by the generic layer of the `vshp` crate, which this
-//! crate links without its hydropower exports (`default-features = false`).
+//! Inputs: grid frequency `f_grid`, set-point `P_ref`, turbine speed `omega`.
+//! The set-point gets a droop share on the frequency deviation (with a dead
+//! band) and a virtual inertia share on the filtered frequency's derivative,
+//! is limited by the rating and by a speed guard that cuts the power as the
+//! turbine slows towards stall, and the drawn power `P_g` follows it through
+//! a rate-limited first-order lag; the grid receives `P_e = P_g` (lossless).
+//! The physics is in [`converter`]; every FMI rule is checked by the generic
+//! layer of the `vshp` crate, which this crate links without its hydropower
+//! exports (`default-features = false`).
 
+pub mod converter;
 #[allow(dead_code)]
 pub mod variables;
 
 pub use vshp::fmi2::vardef;
 
+use converter::{Inputs, Params, Signals, NX, P_G as X_P_G};
 use vshp::fmi2::model::{FmuModel, Phase, StepStatus};
 use vshp::fmi2::vardef::VarDef;
 
@@ -26,13 +26,26 @@ use variables::*;
 
 const N: usize = VARIABLES.len();
 
+/// Relative and absolute tolerance when the host gives none.
+const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// The inputs, in the order of `rate`/`anchor`.
+const INPUTS: [u32; 3] = [F_GRID, P_REF, OMEGA];
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Converter {
     /// Parameters and inputs by value reference (outputs unused).
     values: [f64; N],
-    /// The state: electrical power.
-    p_g: f64,
+    /// fmi2SetRealInputDerivatives: input i is `values + rate*(t - anchor)`;
+    /// fmi2SetReal of an input resets its rate to zero.
+    rate: [f64; 3],
+    anchor: [f64; 3],
+    /// The state (filtered frequency, drawn power), valid once initialised.
+    x: [f64; NX],
     time: f64,
+    tolerance: f64,
+    /// The integrator's step proposal, kept so a restored state continues bit for bit.
+    h_next: f64,
     initialised: bool,
 }
 
@@ -41,34 +54,86 @@ impl Converter {
         self.values[vr as usize]
     }
 
-    fn p_lim(&self) -> f64 {
-        self.v(P_MAX).min(self.v(T_MAX) * self.v(OMEGA).max(0.0))
+    fn params(values: &[f64; N]) -> Params {
+        let v = |vr: u32| values[vr as usize];
+        Params {
+            K_f: v(K_F),
+            dz: v(DZ),
+            H_v: v(H_V),
+            T_f: v(T_F),
+            T_p: v(T_P),
+            P_min: v(P_MIN),
+            P_max: v(P_MAX),
+            omega_guard: v(OMEGA_GUARD),
+            omega_trip: v(OMEGA_TRIP),
+            P_rate: v(P_RATE),
+        }
     }
 
-    /// P* at time t.
-    fn set_point(&self, t: f64) -> f64 {
-        let step = if t >= self.v(T_STEP) - 1e-9 {
+    /// The built-in set-point step, active from `t_step` on.
+    fn p_step_at(&self, t: f64) -> f64 {
+        if t >= self.v(T_STEP) - 1e-9 {
             self.v(P_STEP)
         } else {
             0.0
-        };
-        self.v(P_REF) + step
+        }
     }
 
-    fn target(&self, t: f64) -> f64 {
-        self.set_point(t).min(self.p_lim())
+    /// The inputs at `t` on their ramps, the built-in step added to `P_ref`.
+    fn inputs_at(&self, t: f64) -> Inputs {
+        let u = |i: usize| self.v(INPUTS[i]) + self.rate[i] * (t - self.anchor[i]);
+        Inputs {
+            f_grid: u(0),
+            P_ref: u(1) + self.p_step_at(t),
+            omega: u(2),
+        }
     }
 
-    /// The exact solution of the lag over [t, t + h] with the target held.
-    fn relax(&mut self, t: f64, h: f64) {
-        let target = self.target(t);
-        self.p_g = target + (self.p_g - target) * (-h / self.v(T_P)).exp();
+    fn rates(&self) -> Inputs {
+        Inputs {
+            f_grid: self.rate[0],
+            P_ref: self.rate[1],
+            omega: self.rate[2],
+        }
+    }
+
+    /// The state: the running one, or before initialisation the equilibrium
+    /// the start would take at the present values.
+    fn state(&self) -> [f64; NX] {
+        if self.initialised {
+            self.x
+        } else {
+            Self::params(&self.values).equilibrium(&self.inputs_at(self.time))
+        }
+    }
+
+    fn signals(&self) -> (Signals, [f64; NX], Inputs) {
+        let x = self.state();
+        let u = self.inputs_at(self.time);
+        (Self::params(&self.values).signals(&u, &x), x, u)
+    }
+
+    /// Integrates over [t0, t1], inside which the inputs are smooth.
+    fn advance(&mut self, t0: f64, t1: f64) -> Result<(), String> {
+        let p = Self::params(&self.values);
+        let u0 = self.inputs_at(t0);
+        converter::advance(
+            &p,
+            u0,
+            self.rates(),
+            t0,
+            t1,
+            &mut self.x,
+            self.tolerance,
+            &mut self.h_next,
+        )
     }
 }
 
 impl FmuModel for Converter {
     const VARIABLES: &'static [VarDef] = VARIABLES;
     const GUID: &'static str = env!("GENERATOR_GUID");
+    const CAN_INTERPOLATE_INPUTS: bool = true;
 
     fn new() -> Self {
         let mut values = [0.0; N];
@@ -77,29 +142,60 @@ impl FmuModel for Converter {
         }
         Converter {
             values,
-            p_g: 0.0,
+            rate: [0.0; 3],
+            anchor: [0.0; 3],
+            x: [0.0; NX],
             time: 0.0,
+            tolerance: DEFAULT_TOLERANCE,
+            h_next: 0.0,
             initialised: false,
         }
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        // Before initialisation the outputs preview the start (equilibrium).
-        let p_g = if self.initialised {
-            self.p_g
-        } else {
-            self.target(self.time)
-        };
+        let (s, x, u) = self.signals();
         Ok(match vr {
-            P_G => p_g,
-            P_LIM => self.p_lim(),
-            T_G => p_g / self.v(OMEGA).max(1e-6),
+            P_G | P_E => x[X_P_G],
+            P_STAR => s.P_star,
+            P_DROOP => s.P_droop,
+            P_INERTIA => s.P_inertia,
+            P_LIM => s.P_lim,
+            F_M => x[converter::F_M],
+            T_G => x[X_P_G] / u.omega.max(1e-6),
+            F_GRID => u.f_grid,
+            P_REF => u.P_ref - self.p_step_at(self.time),
+            OMEGA => u.omega,
             vr => self.v(vr),
         })
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, _phase: Phase) -> Result<(), String> {
-        self.values[vr as usize] = value;
+    /// A tunable parameter changed between steps must keep the settings
+    /// consistent; before initialisation the check waits for the end of it,
+    /// so that parameters can be set in any order.
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), String> {
+        let mut next = self.values;
+        next[vr as usize] = value;
+        if phase == Phase::Stepping {
+            Self::params(&next).check()?;
+        }
+        if let Some(i) = INPUTS.iter().position(|&u| u == vr) {
+            self.rate[i] = 0.0;
+            self.anchor[i] = self.time;
+        }
+        self.values = next;
+        Ok(())
+    }
+
+    fn set_input_derivative(&mut self, vr: u32, rate: f64, _phase: Phase) -> Result<(), String> {
+        let i = INPUTS
+            .iter()
+            .position(|&u| u == vr)
+            .ok_or("not an input of this model")?;
+        // Re-anchored at the present time on the present (possibly ramped) value.
+        let t = self.time;
+        self.values[vr as usize] += self.rate[i] * (t - self.anchor[i]);
+        self.rate[i] = rate;
+        self.anchor[i] = t;
         Ok(())
     }
 
@@ -111,19 +207,23 @@ impl FmuModel for Converter {
         Err("Generator.fmu has no Integer variables".into())
     }
 
-    fn setup_experiment(&mut self, _tolerance: Option<f64>, start_time: f64) {
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) {
+        self.tolerance = tolerance
+            .filter(|t| *t > 0.0 && t.is_finite())
+            .unwrap_or(DEFAULT_TOLERANCE);
         self.time = start_time;
     }
 
-    /// Starts in equilibrium: P_g = min(P*(t0), P_lim(omega)).
+    /// Starts in equilibrium: filter settled on f_grid, P_g at the limited set-point.
     fn exit_initialization(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
-        self.p_g = self.target(self.time);
+        Self::params(&self.values).check()?;
+        self.anchor = [self.time; 3];
+        self.x = self.state();
         self.initialised = true;
+        let (s, x, u) = self.signals();
         log(&format!(
-            "converter starts at P_g = {} (P* = {}, limit {})",
-            self.p_g,
-            self.set_point(self.time),
-            self.p_lim()
+            "converter starts at P_g = {} (P* = {}, upper limit {} at omega = {})",
+            x[X_P_G], s.P_star, s.P_lim, u.omega
         ));
         Ok(())
     }
@@ -134,48 +234,79 @@ impl FmuModel for Converter {
         h: f64,
         _log: &mut dyn FnMut(&str),
     ) -> Result<StepStatus, String> {
-        // Split the step at the set-point step so that it lands exactly.
+        if !self.initialised {
+            return Err("the converter is not initialised".into());
+        }
+        // Split the step at the built-in set-point step so that it lands exactly.
         let t_s = self.v(T_STEP);
-        if t < t_s - 1e-9 && t_s < t + h - 1e-9 {
-            self.relax(t, t_s - t);
-            self.relax(t_s, t + h - t_s);
+        let saved = (self.x, self.h_next);
+        let result = if t < t_s - 1e-9 && t_s < t + h - 1e-9 {
+            self.advance(t, t_s).and_then(|()| self.advance(t_s, t + h))
         } else {
-            self.relax(t, h);
+            self.advance(t, t + h)
+        };
+        if let Err(e) = result {
+            (self.x, self.h_next) = saved;
+            return Err(e);
         }
         self.time = t + h;
         Ok(StepStatus::Ok)
     }
 
     fn serialize(&self, out: &mut Vec<u8>) {
-        for v in self.values.iter().chain([&self.p_g, &self.time]) {
+        let scalars = [self.time, self.tolerance, self.h_next];
+        for v in self
+            .values
+            .iter()
+            .chain(&self.rate)
+            .chain(&self.anchor)
+            .chain(&self.x)
+            .chain(&scalars)
+        {
             out.extend_from_slice(&v.to_le_bytes());
         }
         out.push(u8::from(self.initialised));
     }
 
     fn deserialize(bytes: &[u8]) -> Result<Self, String> {
-        if bytes.len() != 8 * (N + 2) + 1 {
+        const FLOATS: usize = N + 3 + 3 + NX + 3;
+        if bytes.len() != 8 * FLOATS + 1 || bytes[8 * FLOATS] > 1 {
             return Err(format!(
-                "{} bytes, expected {}",
+                "{} bytes, expected {} ending in 0 or 1",
                 bytes.len(),
-                8 * (N + 2) + 1
+                8 * FLOATS + 1
             ));
         }
-        let f = |i: usize| f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().expect("8 bytes"));
+        let f: Vec<f64> = bytes[..8 * FLOATS]
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect();
+        if let Some(v) = f.iter().find(|v| !v.is_finite()) {
+            return Err(format!("serialized state holds the non-finite value {v}"));
+        }
         let mut c = Converter::new();
-        for i in 0..N {
-            c.values[i] = f(i);
+        c.values.copy_from_slice(&f[..N]);
+        for (v, d) in c.values.iter().zip(VARIABLES) {
+            let in_range = d.min.is_none_or(|m| *v >= m) && d.max.is_none_or(|m| *v <= m);
+            if !in_range {
+                return Err(format!(
+                    "serialized state holds {} = {v}, outside its range",
+                    d.name
+                ));
+            }
         }
-        c.p_g = f(N);
-        c.time = f(N + 1);
-        c.initialised = bytes[8 * (N + 2)] == 1;
-        if c.values
-            .iter()
-            .chain([&c.p_g, &c.time])
-            .any(|v| !v.is_finite())
-        {
-            return Err("non-finite values".into());
+        Self::params(&c.values).check()?;
+        c.rate.copy_from_slice(&f[N..N + 3]);
+        c.anchor.copy_from_slice(&f[N + 3..N + 6]);
+        c.x.copy_from_slice(&f[N + 6..N + 6 + NX]);
+        [c.time, c.tolerance, c.h_next] = [f[N + 8], f[N + 9], f[N + 10]];
+        if c.tolerance <= 0.0 {
+            return Err(format!(
+                "serialized tolerance {} is not positive",
+                c.tolerance
+            ));
         }
+        c.initialised = bytes[8 * FLOATS] == 1;
         Ok(c)
     }
 }
@@ -187,24 +318,54 @@ vshp::export_fmi2!(crate::Converter);
 mod tests {
     use super::*;
 
+    fn stepped(c: &mut Converter, t_end: f64) {
+        let n = (t_end / 0.02).round() as usize;
+        for k in 0..n {
+            c.do_step(k as f64 * 0.02, 0.02, &mut |_| {}).unwrap();
+        }
+    }
+
     #[test]
-    fn lag_reaches_the_limited_set_point() {
+    fn built_in_step_lands_and_state_round_trips() {
         let mut c = Converter::new();
-        c.set_real(P_REF, 0.5, Phase::Setup).unwrap();
-        c.set_real(P_STEP, 0.9, Phase::Setup).unwrap();
-        c.set_real(OMEGA, 0.5, Phase::Setup).unwrap();
+        c.set_real(P_STEP, 0.4, Phase::Setup).unwrap();
         c.exit_initialization(&mut |_| {}).unwrap();
         assert_eq!(c.get_real(P_G).unwrap(), 0.5);
-        // P* = 1.4 after 5 s, but the limit is T_max*omega = 0.6.
-        for k in 0..1000 {
-            c.do_step(f64::from(k) * 0.01, 0.01, &mut |_| {}).unwrap();
-        }
-        assert!((c.get_real(P_G).unwrap() - 0.6).abs() < 1e-12);
-        let bytes = {
-            let mut v = Vec::new();
-            c.serialize(&mut v);
-            v
-        };
+        stepped(&mut c, 10.0);
+        assert!((c.get_real(P_G).unwrap() - 0.9).abs() < 1e-9);
+        assert_eq!(c.get_real(P_REF).unwrap(), 0.5);
+        let mut bytes = Vec::new();
+        c.serialize(&mut bytes);
         assert_eq!(Converter::deserialize(&bytes).unwrap(), c);
+        assert!(Converter::deserialize(&bytes[1..]).is_err());
+    }
+
+    #[test]
+    fn inconsistent_guard_is_refused_between_steps_and_leaves_the_state() {
+        let mut c = Converter::new();
+        c.exit_initialization(&mut |_| {}).unwrap();
+        let before = c.clone();
+        let e = c.set_real(OMEGA_TRIP, 0.95, Phase::Stepping).unwrap_err();
+        assert!(
+            e.contains("omega_trip = 0.95") && e.contains("omega_guard = 0.9"),
+            "{e}"
+        );
+        assert_eq!(c, before);
+    }
+
+    #[test]
+    fn input_ramp_of_the_frequency_gives_the_inertia_share() {
+        let mut c = Converter::new();
+        c.set_real(K_F, 0.0, Phase::Setup).unwrap();
+        c.set_real(H_V, 4.0, Phase::Setup).unwrap();
+        c.setup_experiment(Some(1e-10), 0.0);
+        c.exit_initialization(&mut |_| {}).unwrap();
+        c.set_input_derivative(F_GRID, -0.005, Phase::Stepping)
+            .unwrap();
+        stepped(&mut c, 2.0);
+        // -2 * 4 * (-0.005) = 0.04 on top of P_ref = 0.5.
+        assert!((c.get_real(P_INERTIA).unwrap() - 0.04).abs() < 1e-9);
+        assert!((c.get_real(P_G).unwrap() - 0.54).abs() < 1e-8);
+        assert!((c.get_real(F_GRID).unwrap() - 0.99).abs() < 1e-12);
     }
 }

@@ -39,27 +39,90 @@ const fn real(
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
 
-pub const T_P: u32 = 0;
-pub const P_MAX: u32 = 1;
-pub const T_MAX: u32 = 2;
-pub const P_STEP: u32 = 3;
-pub const T_STEP: u32 = 4;
-pub const P_REF: u32 = 5;
-pub const OMEGA: u32 = 6;
-pub const P_G: u32 = 7;
-pub const P_LIM: u32 = 8;
-pub const T_G: u32 = 9;
+pub const K_F: u32 = 0;
+pub const DZ: u32 = 1;
+pub const H_V: u32 = 2;
+pub const T_F: u32 = 3;
+pub const T_P: u32 = 4;
+pub const P_MIN: u32 = 5;
+pub const P_MAX: u32 = 6;
+pub const OMEGA_GUARD: u32 = 7;
+pub const OMEGA_TRIP: u32 = 8;
+pub const P_RATE: u32 = 9;
+pub const P_STEP: u32 = 10;
+pub const T_STEP: u32 = 11;
+pub const F_GRID: u32 = 12;
+pub const P_REF: u32 = 13;
+pub const OMEGA: u32 = 14;
+pub const P_G: u32 = 15;
+pub const P_E: u32 = 16;
+pub const P_STAR: u32 = 17;
+pub const P_DROOP: u32 = 18;
+pub const P_INERTIA: u32 = 19;
+pub const P_LIM: u32 = 20;
+pub const F_M: u32 = 21;
+pub const T_G: u32 = 22;
 
 pub const VARIABLES: &[VarDef] = &[
+    real(
+        "K_f",
+        K_F,
+        Parameter,
+        Tunable,
+        Some(20.0),
+        (Some(0.0), Some(1000.0)),
+        "1",
+        "Droop gain: pu of power per pu of frequency deviation (20 = 5 % droop)",
+    ),
+    real(
+        "dz",
+        DZ,
+        Parameter,
+        Tunable,
+        Some(0.0),
+        (Some(0.0), Some(0.5)),
+        "1",
+        "Dead band of the droop on 1 - f_grid (pu of frequency); the droop starts from zero at its edge",
+    ),
+    real(
+        "H_v",
+        H_V,
+        Parameter,
+        Tunable,
+        Some(0.0),
+        (Some(0.0), Some(100.0)),
+        "s",
+        "Virtual inertia constant: adds -2*H_v*df_m/dt to the set-point (0 = off)",
+    ),
+    real(
+        "T_f",
+        T_F,
+        Parameter,
+        Tunable,
+        Some(0.02),
+        (Some(1e-4), Some(10.0)),
+        "s",
+        "Time constant of the frequency filter f_m whose derivative the virtual inertia uses",
+    ),
     real(
         "T_p",
         T_P,
         Parameter,
-        Fixed,
+        Tunable,
         Some(0.1),
         (Some(1e-4), Some(100.0)),
         "s",
         "Time constant of the converter's power control (first-order lag)",
+    ),
+    real(
+        "P_min",
+        P_MIN,
+        Parameter,
+        Tunable,
+        Some(0.0),
+        (Some(-10.0), Some(10.0)),
+        "1",
+        "Lower power limit (pu); the speed guard wins over it",
     ),
     real(
         "P_max",
@@ -69,17 +132,37 @@ pub const VARIABLES: &[VarDef] = &[
         Some(1.1),
         (Some(0.0), Some(10.0)),
         "1",
-        "Converter power rating (pu of the plant's P_R)",
+        "Converter power rating: upper power limit (pu of the plant's P_R)",
     ),
     real(
-        "T_max",
-        T_MAX,
+        "omega_guard",
+        OMEGA_GUARD,
         Parameter,
         Tunable,
-        Some(1.2),
-        (Some(0.0), Some(10.0)),
+        Some(0.9),
+        (Some(0.0), Some(3.0)),
         "1",
-        "Largest electromagnetic torque (pu): the power limit is min(P_max, T_max*omega)",
+        "Speed guard: full power P_max at and above this speed (pu)",
+    ),
+    real(
+        "omega_trip",
+        OMEGA_TRIP,
+        Parameter,
+        Tunable,
+        Some(0.8),
+        (Some(0.0), Some(3.0)),
+        "1",
+        "Speed guard: no power at and below this speed, linear up to omega_guard (pu; 0 = guard off)",
+    ),
+    real(
+        "P_rate",
+        P_RATE,
+        Parameter,
+        Tunable,
+        Some(1.0),
+        (Some(1e-6), Some(1e6)),
+        "1/s",
+        "Ramp limit of the drawn power |dP_g/dt| (pu/s)",
     ),
     real(
         "P_step",
@@ -89,7 +172,7 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.0),
         (Some(-10.0), Some(10.0)),
         "1",
-        "Built-in set-point step: P* = P_ref + P_step from t = t_step on (pu)",
+        "Built-in set-point step: P_ref + P_step from t = t_step on (pu), for runs without a master",
     ),
     real(
         "t_step",
@@ -102,6 +185,16 @@ pub const VARIABLES: &[VarDef] = &[
         "Time of the built-in set-point step",
     ),
     real(
+        "f_grid",
+        F_GRID,
+        Input,
+        Continuous,
+        Some(1.0),
+        (Some(0.5), Some(1.5)),
+        "1",
+        "Grid frequency (pu, 1 = nominal)",
+    ),
+    real(
         "P_ref",
         P_REF,
         Input,
@@ -109,7 +202,7 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.5),
         (Some(-10.0), Some(10.0)),
         "1",
-        "Power set-point P* of the converter (pu of P_R)",
+        "Power set-point before droop and virtual inertia (pu of P_R)",
     ),
     real(
         "omega",
@@ -119,7 +212,7 @@ pub const VARIABLES: &[VarDef] = &[
         Some(1.0),
         (Some(0.0), Some(3.0)),
         "1",
-        "Shaft speed from the turbine/plant model (pu of n_R)",
+        "Turbine speed from the plant model, for the speed guard (pu of n_R)",
     ),
     real(
         "P_g",
@@ -129,7 +222,47 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Electrical power drawn from the shaft (pu of P_R): connect to VSHP.P_g",
+        "Power drawn from the shaft (pu of P_R): connect to VSHP.P_g",
+    ),
+    real(
+        "P_e",
+        P_E,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Power delivered to the grid (pu; lossless, equals P_g)",
+    ),
+    real(
+        "P_star",
+        P_STAR,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Set-point P_ref + droop + virtual inertia, before the limits (pu)",
+    ),
+    real(
+        "P_droop",
+        P_DROOP,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Droop share K_f*dz(1 - f_grid) of the set-point (pu)",
+    ),
+    real(
+        "P_inertia",
+        P_INERTIA,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Virtual inertia share -2*H_v*df_m/dt of the set-point (pu)",
     ),
     real(
         "P_lim",
@@ -139,7 +272,17 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Present power limit min(P_max, T_max*omega) (pu)",
+        "Present upper power limit min(P_max, P_guard(omega)) (pu)",
+    ),
+    real(
+        "f_m",
+        F_M,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Filtered grid frequency (pu)",
     ),
     real(
         "T_g",

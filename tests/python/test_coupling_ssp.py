@@ -24,17 +24,30 @@ def test_generator_fmu_validates():
     assert validate_fmu(str(GENERATOR)) == []
 
 
-def test_generator_lag_and_speed_dependent_limit():
-    # P* = 0.5 -> 1.4 at 5 s; at omega = 0.6 the limit is T_max*omega = 0.72.
+def test_generator_lag_and_speed_guard():
+    # P* = 0.5 -> 1.4 at 5 s; at omega = 0.85 the guard allows
+    # P_max*(0.85 - 0.8)/(0.9 - 0.8) = 0.55, reached by a plain lag (slope <= 0.5 pu/s).
     r = simulate_fmu(str(GENERATOR), stop_time=10.0, output_interval=0.01,
-                     start_values={"P_step": 0.9, "omega": 0.6})
+                     relative_tolerance=1e-10, start_values={"P_step": 0.9, "omega": 0.85})
     t, p = r["time"], r["P_g"]
     assert p[t < 5.0] == pytest.approx(0.5, abs=1e-12)
-    # First-order lag with T_p = 0.1 s towards the limit.
     i = np.searchsorted(t, 5.1 - 1e-9)
-    assert p[i] == pytest.approx(0.72 + (0.5 - 0.72) * np.exp(-1.0), rel=1e-9)
-    assert p[-1] == pytest.approx(0.72, rel=1e-9)
-    assert r["P_lim"][-1] == pytest.approx(0.72)
+    assert p[i] == pytest.approx(0.55 + (0.5 - 0.55) * np.exp(-1.0), rel=1e-9)
+    assert p[-1] == pytest.approx(0.55, rel=1e-9)
+    assert r["P_lim"][-1] == pytest.approx(0.55, rel=1e-12)
+    assert r["P_e"] == pytest.approx(p, abs=0.0)
+
+
+def test_generator_ramp_limit_then_lag():
+    # At full speed the target is P_max = 1.1: the lag's slope (1.1 - P_g)/T_p
+    # is cut to P_rate = 1 pu/s until P_g = 1.0 (t = 5.5 s), then the lag runs free.
+    r = simulate_fmu(str(GENERATOR), stop_time=8.0, output_interval=0.01,
+                     relative_tolerance=1e-10, start_values={"P_step": 0.9})
+    t, p = r["time"], r["P_g"]
+    ramp = (t > 5.0) & (t <= 5.5)
+    assert p[ramp] == pytest.approx(0.5 + (t[ramp] - 5.0), abs=1e-9)
+    lag = t > 5.5
+    assert p[lag] == pytest.approx(1.1 - 0.1 * np.exp(-(t[lag] - 5.5) / 0.1), abs=1e-8)
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{d89a5561-f268-6b69-17af-787d33f47c0c}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{b0280f12-d835-bc60-9e7e-1f2610378f10}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -383,6 +383,27 @@
     <ScalarVariable name="der_x_pd_18" valueReference="110" description="Time derivative of x_pd_18" causality="local" initial="calculated">
       <Real derivative="86" unit="1/s"/>
     </ScalarVariable>
+    <ScalarVariable name="h_0" valueReference="111" description="Reservoir head net of tail water (pu of H_R): the waterway&apos;s upstream boundary for Euler, IEEE and Hygov (Linearised ignores it)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.5" max="1.5" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="speed_reference" valueReference="112" description="Speed reference of the governor: 1 the input omega_ref, 2 the speed of best efficiency omega_best(P_g) through the rate limit omega_ref_rate" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_best_min" valueReference="113" description="Lowest speed the speed of best efficiency is searched from" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.2" max="2.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_best_max" valueReference="114" description="Highest speed the speed of best efficiency is searched to" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.2" max="2.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_ref_rate" valueReference="115" description="Rate limit of the best-efficiency speed reference (speed_reference = 2)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="1e-6" max="10.0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_best" valueReference="116" description="Speed of best efficiency of the steady state at the present P_g and h_0 (pu of n_R)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_set" valueReference="117" description="Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -406,6 +427,8 @@
       <Unknown index="63" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
       <Unknown index="64" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
       <Unknown index="65" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
+      <Unknown index="117" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
+      <Unknown index="118" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
     </Outputs>
     <Derivatives>
       <Unknown index="87"/>
@@ -504,6 +527,8 @@
       <Unknown index="109"/>
       <Unknown index="110"/>
       <Unknown index="111"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

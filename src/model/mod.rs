@@ -13,15 +13,17 @@ use crate::plant::simulator::{DynamicState, OUTPUT_RATE_STEP};
 use crate::plant::system::NX_MAX;
 use crate::plant::system::{uses_waterway, FLOW, PD, X_D, X_I};
 use crate::plant::{
-    Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice, Structure,
-    TurbineModel,
+    Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice,
+    SpeedReference, Structure, TurbineModel,
 };
 use codec::{Reader, Writer};
 use variables::{Var, VARIABLES};
 
 const _: () = assert!(variables::TANH_ORDER_MAX == crate::plant::TANH_ORDER_MAX);
 // The derivative variables follow the plant's state vector one to one.
-const _: () = assert!(N - Var::der_omega as usize == crate::plant::system::NX_MAX);
+const _: () = assert!(
+    Var::der_x_pd_18 as usize + 1 - Var::der_omega as usize == crate::plant::system::NX_MAX
+);
 
 const N: usize = VARIABLES.len();
 
@@ -67,6 +69,21 @@ fn is_output(v: Var) -> bool {
     VARIABLES[v as usize].causality == vardef::Causality::Output
 }
 
+/// The derivative variables, in the plant's state order.
+fn is_derivative(v: Var) -> bool {
+    (Var::der_omega as usize..=Var::der_x_pd_18 as usize).contains(&(v as usize))
+}
+
+/// States not among the outputs, and the derivatives.
+fn is_state_or_derivative(v: Var) -> bool {
+    (Var::x_i as usize..=Var::der_x_pd_18 as usize).contains(&(v as usize))
+}
+
+/// Outputs of the speed reference, outside the plant's `Outputs`.
+fn is_reference_output(v: Var) -> bool {
+    matches!(v, Var::omega_best | Var::omega_set)
+}
+
 /// The value of output `v` in `o`.
 fn output_of<R: Real>(o: &Outputs<R>, v: Var) -> R {
     match v {
@@ -98,7 +115,7 @@ fn output_of<R: Real>(o: &Outputs<R>, v: Var) -> R {
 /// states are those the derivative variables name, in their order.
 fn state_index(v: Var) -> Option<usize> {
     let name = VARIABLES[v as usize].name;
-    VARIABLES[Var::der_omega as usize..]
+    VARIABLES[Var::der_omega as usize..=Var::der_x_pd_18 as usize]
         .iter()
         .position(|d| d.derivative_of == Some(name))
 }
@@ -136,6 +153,10 @@ impl Values {
             omega_min: self.v(Var::omega_min),
             omega_max: self.v(Var::omega_max),
             governor: self.governor(),
+            h_0: self.v(Var::h_0),
+            omega_best_min: self.v(Var::omega_best_min),
+            omega_best_max: self.v(Var::omega_best_max),
+            omega_ref_rate: self.v(Var::omega_ref_rate),
         }
     }
 
@@ -170,6 +191,10 @@ impl Values {
             shaft: match code(Var::shaft_model) {
                 1 => ShaftModel::Internal,
                 _ => ShaftModel::External,
+            },
+            speed_reference: match code(Var::speed_reference) {
+                1 => SpeedReference::Input,
+                _ => SpeedReference::BestEfficiency,
             },
             solver: match code(Var::solver) {
                 1 => SolverChoice::Adaptive { tol: tolerance },
@@ -248,7 +273,7 @@ impl Hydro {
     fn state_value(&mut self, v: Var) -> Result<f64, String> {
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
-        if v as usize >= Var::der_omega as usize {
+        if is_derivative(v) {
             let k = v as usize - Var::der_omega as usize;
             return Ok(sim.derivatives()[k]);
         }
@@ -264,6 +289,31 @@ impl Hydro {
         })
     }
 
+    /// omega_best or omega_set (`v`): its value, its directional derivative
+    /// along the input changes `d_pg`, `d_omega_ref`, and its time derivative.
+    fn reference_output(
+        &mut self,
+        v: Var,
+        d_pg: f64,
+        d_omega_ref: f64,
+    ) -> Result<[f64; 3], String> {
+        self.outputs()?;
+        let sim = self.sim.as_ref().expect("outputs() built it");
+        Ok(if v == Var::omega_best {
+            let w = sim.omega_best();
+            let slope = if d_pg != 0.0 || sim.ode.input_rates.P_g != 0.0 {
+                sim.omega_best_slope()
+            } else {
+                0.0
+            };
+            [w, slope * d_pg, slope * sim.ode.input_rates.P_g]
+        } else {
+            let (w, rate) = sim.omega_set();
+            let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;
+            [w, if own { 0.0 } else { d_omega_ref }, rate]
+        })
+    }
+
     /// Puts the changed values into the plant, or refuses them unchanged.
     fn apply(&mut self, next: Values, ramps: Ramps, phase: Phase) -> Result<(), String> {
         match phase {
@@ -272,7 +322,7 @@ impl Hydro {
             }
             Phase::Stepping => {
                 let sim = self.sim.as_mut().ok_or("the plant is not initialised")?;
-                sim.set_governor(next.governor())?;
+                sim.set_tunables(next.parameters())?;
             }
         }
         self.values = next;
@@ -313,12 +363,13 @@ impl FmuModel for Hydro {
             Var::Z_0 => p.Z_0(),
             Var::P_R => p.P_R(),
             Var::eta_R => p.eta_R(),
+            v if is_reference_output(v) => self.reference_output(v, 0.0, 0.0)?[0],
             v if is_output(v) => output_of(&self.outputs()?, v),
             Var::P_g | Var::omega_ref | Var::omega_shaft => {
                 let i = INPUTS.iter().position(|&u| u == v).expect("an input");
                 self.input_at(i, self.now())
             }
-            v if v as usize >= Var::x_i as usize => self.state_value(v)?,
+            v if is_state_or_derivative(v) => self.state_value(v)?,
             v => self.v(v),
         })
     }
@@ -358,6 +409,9 @@ impl FmuModel for Hydro {
     /// linear in them, second-order accurate (~1e-12 relative) otherwise.
     fn get_output_derivative(&mut self, vr: u32) -> Result<f64, String> {
         let v = var(vr);
+        if is_reference_output(v) {
+            return Ok(self.reference_output(v, 0.0, 0.0)?[2]);
+        }
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
         let dt = OUTPUT_RATE_STEP;
@@ -393,6 +447,26 @@ impl FmuModel for Hydro {
         if s.shaft == ShaftModel::External && sim.ode.p.governor.T_d == 0.0 {
             log("external shaft with T_d = 0: the governor's derivative term is off (set T_d > 0 to filter the measured speed)");
         }
+        if s.turbine == TurbineModel::Linearised && sim.ode.p.h_0 != 1.0 {
+            log(&format!(
+                "warning: the Linearised turbine has no head and ignores h_0 = {}",
+                sim.ode.p.h_0
+            ));
+        }
+        if s.speed_reference == SpeedReference::BestEfficiency {
+            let why = match s.turbine {
+                TurbineModel::Euler => "the steady state's highest eta_h",
+                TurbineModel::Ieee | TurbineModel::Hygov => {
+                    "IEEE and Hygov lose efficiency as speed rises: the lower bound omega_best_min"
+                }
+                TurbineModel::Linearised => "the Linearised model's efficiency is flat: 1",
+            };
+            log(&format!(
+                "speed_reference = 2: omega_best = {} at P_g = {} ({why})",
+                sim.omega_best(),
+                sim.ode.inputs.P_g
+            ));
+        }
         let a = sim.algebraics();
         log(&format!(
             "equilibrium at P_g = {}, omega = {}: g0 = {}, q = {}, h = {}",
@@ -427,6 +501,14 @@ impl FmuModel for Hydro {
 
     fn check_model_exchange(&self) -> Result<(), String> {
         let s = self.values.structure(self.tolerance);
+        if s.speed_reference == SpeedReference::BestEfficiency {
+            return Err(
+                "Model Exchange needs speed_reference = 1 (the input omega_ref): \
+                        the best-efficiency reference of speed_reference = 2 is advanced \
+                        at communication points (Co-Simulation)"
+                    .into(),
+            );
+        }
         if s.penstock == PenstockModel::TravellingWave && uses_waterway(s.turbine) {
             return Err("Model Exchange needs a finite state vector: penstock_model = 2 \
                         (travelling_wave) is a delay; set penstock_model = 1 (rigid) or 3 (lumped_tanh)"
@@ -508,9 +590,12 @@ impl FmuModel for Hydro {
         };
         let (a, f) = sim.tangent(&dx, du);
         let o = Outputs::new(&sim.ode.p, &a);
+        let (d_pg, d_omega_ref) = (du.P_g, du.omega_ref);
         for (&vr, o_i) in unknowns.iter().zip(out.iter_mut()) {
             let v = var(vr);
-            *o_i = if v as usize >= Var::der_omega as usize {
+            *o_i = if is_reference_output(v) {
+                self.reference_output(v, d_pg, d_omega_ref)?[1]
+            } else if is_derivative(v) {
                 f[v as usize - Var::der_omega as usize].du
             } else if is_output(v) {
                 output_of(&o, v).du
@@ -549,6 +634,7 @@ impl FmuModel for Hydro {
                 }
                 w.f64s(&d.wave_breaks);
                 w.f64s(&d.pending_breaks);
+                w.f64(d.omega_set);
             }
         }
         for x in self.ramps.rate.iter().chain(&self.ramps.anchor) {
@@ -586,11 +672,13 @@ impl FmuModel for Hydro {
                 waves,
                 wave_breaks: r.f64s()?,
                 pending_breaks: r.f64s()?,
+                omega_set: r.f64()?,
             };
             let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
             let times_ordered = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
             let wave_times: Vec<f64> = d.waves.iter().map(|s| s.0).collect();
             if !(d.t.is_finite()
+                && d.omega_set.is_finite()
                 && finite(&d.x)
                 && d.waves.iter().all(|(t, w)| t.is_finite() && finite(w))
                 && [&wave_times, &d.wave_breaks, &d.pending_breaks]

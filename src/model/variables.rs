@@ -322,4 +322,12 @@ variables! {
     der_x_pd_16 => derivative("x_pd_16", "Time derivative of x_pd_16");
     der_x_pd_17 => derivative("x_pd_17", "Time derivative of x_pd_17");
     der_x_pd_18 => derivative("x_pd_18", "Time derivative of x_pd_18");
+    // Reservoir level and speed of best efficiency (docs/model.md §12, §12a).
+    h_0 => tunable(1.0, 0.5, 1.5, "1", "Reservoir head net of tail water (pu of H_R): the waterway's upstream boundary for Euler, IEEE and Hygov (Linearised ignores it)");
+    speed_reference => structural(1, 1, 2, "Speed reference of the governor: 1 the input omega_ref, 2 the speed of best efficiency omega_best(P_g) through the rate limit omega_ref_rate");
+    omega_best_min => fixed(0.8, 0.2, 2.0, "1", "Lowest speed the speed of best efficiency is searched from");
+    omega_best_max => fixed(1.2, 0.2, 2.0, "1", "Highest speed the speed of best efficiency is searched to");
+    omega_ref_rate => tunable(0.01, 1e-6, 10.0, "1/s", "Rate limit of the best-efficiency speed reference (speed_reference = 2)");
+    omega_best => output("1", "Speed of best efficiency of the steady state at the present P_g and h_0 (pu of n_R)");
+    omega_set => output("1", "Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2");
 }

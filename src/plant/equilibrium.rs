@@ -22,6 +22,9 @@ pub struct SteadyPoint {
     pub q: f64,
     /// Value of the FLOW state: q_t (Euler), q (IEEE, Hygov), x (Linearised).
     pub flow_state: f64,
+    /// Hydraulic efficiency of the turbine (Euler only; NaN for the others,
+    /// whose efficiency has no maximum in speed).
+    pub eta_h: f64,
 }
 
 pub fn steady_point(ode: &PlantOde, g: f64, omega: f64) -> SteadyPoint {
@@ -33,31 +36,40 @@ pub fn steady_point(ode: &PlantOde, g: f64, omega: f64) -> SteadyPoint {
         TurbineModel::Euler => {
             let kappa = g / r;
             let euler = super::turbine::euler::Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma);
-            let q_t = euler.steady_flow(kappa, omega, m, r, F);
+            let q_t = euler.steady_flow(kappa, omega, m, r, F, p.h_0);
+            let q = r * q_t;
+            let power = euler.power(q_t, kappa, omega);
             SteadyPoint {
-                P_m: euler.power(q_t, kappa, omega).P_m,
-                q: r * q_t,
+                P_m: power.P_m,
+                q,
                 flow_state: q_t,
+                eta_h: euler.eta_h(power.m_s, omega, m * (p.h_0 - F * q * q)),
             }
         }
         TurbineModel::Ieee => {
-            let q = ieee::steady_flow(g, F);
-            let h = 1.0 - F * q * q;
+            let q = ieee::steady_flow(g, F) * p.h_0.sqrt();
+            let h = p.h_0 - F * q * q;
             SteadyPoint {
                 P_m: ieee_power(p.A_t, p.q_nl, p.D_t, h, q, g, omega),
                 q,
                 flow_state: q,
+                eta_h: f64::NAN,
             }
         }
-        TurbineModel::Hygov => SteadyPoint {
-            P_m: ieee_power(p.A_t, p.q_nl, p.D_t, 1.0, g, g, omega),
-            q: g,
-            flow_state: g,
-        },
+        TurbineModel::Hygov => {
+            let q = g * p.h_0.sqrt();
+            SteadyPoint {
+                P_m: ieee_power(p.A_t, p.q_nl, p.D_t, p.h_0, q, g, omega),
+                q,
+                flow_state: q,
+                eta_h: f64::NAN,
+            }
+        }
         TurbineModel::Linearised => SteadyPoint {
             P_m: g,
             q: g,
             flow_state: g,
+            eta_h: f64::NAN,
         },
     }
 }
@@ -123,7 +135,7 @@ pub fn fill_state(ode: &PlantOde, g0: f64, x: &mut [f64]) -> [f64; 2] {
     x[X_D] = omega;
     x[Q_HR] = sp.q;
     x[X_ST] = if uses_waterway(ode.s.turbine) {
-        steady_level(ode.p.f_p2, sp.q)
+        steady_level(ode.p.f_p2, ode.p.h_0, sp.q)
     } else {
         1.0
     };

@@ -3,6 +3,7 @@
 //! MODEL.md (hence the non-snake-case names); everything is per unit.
 #![allow(non_snake_case)]
 
+pub mod best_speed;
 pub mod equilibrium;
 pub mod governor;
 pub mod penstock;
@@ -44,6 +45,13 @@ pub struct Parameters {
     pub omega_min: f64,
     pub omega_max: f64,
     pub governor: governor::GovernorParams,
+    /// Reservoir head net of tail water (pu of H_R, docs/model.md §12a).
+    pub h_0: f64,
+    /// Search range of the speed of best efficiency (docs/model.md §12).
+    pub omega_best_min: f64,
+    pub omega_best_max: f64,
+    /// Rate limit of the best-efficiency speed reference (pu/s).
+    pub omega_ref_rate: f64,
 }
 
 impl Default for Parameters {
@@ -76,6 +84,10 @@ impl Default for Parameters {
             omega_min: 0.2,
             omega_max: 2.0,
             governor: governor::GovernorParams::default(),
+            h_0: 1.0,
+            omega_best_min: 0.8,
+            omega_best_max: 1.2,
+            omega_ref_rate: 0.01,
         }
     }
 }
@@ -100,6 +112,15 @@ impl Parameters {
     /// Rated power in W.
     pub fn P_R(&self) -> f64 {
         self.eta_R() * self.rho * self.g_grav * self.Q_Rt * self.H_Rt
+    }
+    /// The head the turbine works from: h_0, except for the Linearised model,
+    /// which has no head (it ignores h_0).
+    pub fn gross_head(&self, t: TurbineModel) -> f64 {
+        if t == TurbineModel::Linearised {
+            1.0
+        } else {
+            self.h_0
+        }
     }
     /// Hydraulic power of the plant base flow at the plant base head, in W:
     /// converts q*h (plant base) to pu of P_R when divided by P_R.
@@ -138,12 +159,22 @@ pub enum SolverChoice {
     Rk4,
 }
 
+/// Where the governor's speed reference comes from (docs/model.md §12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpeedReference {
+    /// The input omega_ref.
+    Input,
+    /// The speed of best efficiency at the present P_g, through a rate limit.
+    BestEfficiency,
+}
+
 /// Structural choices, fixed at instantiation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Structure {
     pub turbine: TurbineModel,
     pub penstock: PenstockModel,
     pub shaft: ShaftModel,
+    pub speed_reference: SpeedReference,
     pub solver: SolverChoice,
     /// RK4 step, and upper bound of the adaptive step (s).
     pub max_step: f64,
@@ -155,6 +186,7 @@ impl Default for Structure {
             turbine: TurbineModel::Euler,
             penstock: PenstockModel::TravellingWave,
             shaft: ShaftModel::Internal,
+            speed_reference: SpeedReference::Input,
             solver: SolverChoice::Adaptive { tol: 1e-6 },
             max_step: 0.005,
         }
@@ -236,6 +268,12 @@ impl Parameters {
                     "{name} = {v} is invalid: valid range [0, inf)"
                 )));
             }
+        }
+        if self.omega_best_min >= self.omega_best_max {
+            return Err(InvalidParameter(format!(
+                "omega_best_min = {} must be below omega_best_max = {}",
+                self.omega_best_min, self.omega_best_max
+            )));
         }
         if self.omega_min >= self.omega_max {
             return Err(InvalidParameter(format!(

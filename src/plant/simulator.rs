@@ -2,15 +2,18 @@
 //! integrator, and owns everything that evolves in time.
 #![allow(non_snake_case)]
 
+use super::best_speed;
 use super::equilibrium::{fill_state, opening};
-use super::governor::GovernorParams;
 use super::system::{Algebraics, PlantOde, StopReason, NX_MAX, Q_T_REVERSE};
-use super::{Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, Structure};
+use super::{
+    Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, SpeedReference, Structure,
+};
 use crate::numerics::dopri5::Dopri5;
 use crate::numerics::dual::Dual;
 use crate::numerics::rk4::Rk4;
 use crate::numerics::stability::{jacobian, rk4_unstable_mode};
 use crate::numerics::{Integrator, OdeSystem, Outcome};
+use std::cell::Cell;
 
 #[derive(Clone, Debug)]
 enum Solver {
@@ -38,6 +41,8 @@ pub struct Simulator {
     x: [f64; NX_MAX],
     t: f64,
     solver: Solver,
+    /// The last omega_best(P) found, as (P, omega_best), for the present parameters.
+    best: Cell<Option<(f64, f64)>>,
 }
 
 /// What changes in time, for saving and restoring a run.
@@ -49,12 +54,21 @@ pub struct DynamicState {
     pub waves: Vec<(f64, [f64; 2])>,
     pub wave_breaks: Vec<f64>,
     pub pending_breaks: Vec<f64>,
+    /// The governor's speed reference (the rate-limited omega_best with
+    /// speed_reference = 2; the input omega_ref otherwise).
+    pub omega_set: f64,
 }
 
 impl Simulator {
     /// Validates the parameters and starts in equilibrium at `t0`.
     pub fn new(p: Parameters, s: Structure, inputs: Inputs, t0: f64) -> Result<Simulator, String> {
         let mut sim = Simulator::build(p, s, inputs, t0)?;
+        if sim.best_efficiency() {
+            // The reference starts at the speed of best efficiency.
+            let w = sim.omega_best();
+            sim.ode.inputs.omega_ref = w;
+            sim.ode.input_rates.omega_ref = 0.0;
+        }
         let omega0 = super::equilibrium::operating_speed(&sim.ode);
         let (lo, hi) = (sim.ode.p.omega_min, sim.ode.p.omega_max);
         if !(lo..=hi).contains(&omega0) {
@@ -115,7 +129,38 @@ impl Simulator {
             x: [0.0; NX_MAX],
             t: t0,
             solver,
+            best: Cell::new(None),
         })
+    }
+
+    fn best_efficiency(&self) -> bool {
+        self.ode.s.speed_reference == SpeedReference::BestEfficiency
+    }
+
+    /// omega_best at the present P_g (searched once per value of P_g).
+    pub fn omega_best(&self) -> f64 {
+        let P_g = self.ode.inputs_at(self.t).P_g;
+        match self.best.get() {
+            Some((P, w)) if P == P_g => w,
+            _ => {
+                let w = best_speed::omega_best(&self.ode, P_g);
+                self.best.set(Some((P_g, w)));
+                w
+            }
+        }
+    }
+
+    /// d omega_best/dP_g at the present P_g.
+    pub fn omega_best_slope(&self) -> f64 {
+        best_speed::slope(&self.ode, self.ode.inputs_at(self.t).P_g)
+    }
+
+    /// The governor's speed reference now, and its rate.
+    pub fn omega_set(&self) -> (f64, f64) {
+        (
+            self.ode.inputs_at(self.t).omega_ref,
+            self.ode.input_rates.omega_ref,
+        )
     }
 
     pub fn time(&self) -> f64 {
@@ -184,8 +229,17 @@ impl Simulator {
     }
 
     /// Inputs that equal `inputs` now and change at `rates` from now on
-    /// (first-order extrapolation by a coupling master).
-    pub fn set_input_ramp(&mut self, inputs: Inputs, rates: Inputs) {
+    /// (first-order extrapolation by a coupling master). With
+    /// speed_reference = 2 the governor's reference is the plant's own and
+    /// the input omega_ref is not used.
+    pub fn set_input_ramp(&mut self, mut inputs: Inputs, mut rates: Inputs) {
+        if self.best_efficiency() {
+            (inputs.omega_ref, rates.omega_ref) = self.omega_set();
+        }
+        self.ramp_inputs(inputs, rates);
+    }
+
+    fn ramp_inputs(&mut self, inputs: Inputs, rates: Inputs) {
         if inputs != self.ode.inputs || rates != self.ode.input_rates {
             let n = self.ode.dim();
             self.ode.mark_change(self.t, &self.x[..n]);
@@ -210,21 +264,58 @@ impl Simulator {
         Outputs::new(&self.ode.p, &self.ode.evaluate(self.t + dt, &x[..n], None))
     }
 
-    /// Tunable governor settings; refused (and nothing changed) if invalid.
-    pub fn set_governor(&mut self, gp: GovernorParams) -> Result<(), String> {
-        let mut p = self.ode.p.clone();
-        p.governor = gp;
+    /// Tunable settings (governor, reservoir head h_0, reference rate limit)
+    /// changed between steps; refused (and nothing changed) if invalid. A
+    /// change is a step of the boundary conditions, tracked through the wave
+    /// history like an input step; omega_best follows a new head.
+    pub fn set_tunables(&mut self, p: Parameters) -> Result<(), String> {
         p.validate(&self.ode.s).map_err(|InvalidParameter(m)| m)?;
-        if gp != self.ode.p.governor {
+        if p != self.ode.p {
             let n = self.ode.dim();
             self.ode.mark_change(self.t, &self.x[..n]);
+            self.best.set(None);
         }
-        self.ode.p.governor = gp;
+        self.ode.p = p;
         Ok(())
     }
 
-    /// Advance to `t_end` with the inputs held.
+    /// Advance to `t_end`. With speed_reference = 2 the reference moves at
+    /// the rate limit towards omega_best of P_g at the step's start and stops
+    /// there: where it arrives inside the step, the integration stops and
+    /// restarts, so the reference's kink is landed on exactly.
     pub fn step_to(&mut self, t_end: f64) -> Result<(), StepError> {
+        if !self.best_efficiency() {
+            return self.advance_to(t_end);
+        }
+        let (omega_set, _) = self.omega_set();
+        let target = self.omega_best();
+        let gap = target - omega_set;
+        let rate = self.ode.p.omega_ref_rate;
+        let t_reach = self.t + gap.abs() / rate;
+        if gap.abs() <= 1e-12 || t_reach <= self.t + 1e-9 {
+            // Arrived (to rounding): hold.
+            self.set_reference(target, 0.0);
+        } else if t_reach < t_end - 1e-9 {
+            self.set_reference(omega_set, rate.copysign(gap));
+            self.advance_to(t_reach)?;
+            self.set_reference(target, 0.0);
+        } else {
+            self.set_reference(omega_set, rate.copysign(gap));
+        }
+        self.advance_to(t_end)
+    }
+
+    /// The governor's reference from now on: `value`, changing at `rate`.
+    fn set_reference(&mut self, value: f64, rate: f64) {
+        let mut inputs = self.ode.inputs_at(self.t);
+        let mut rates = self.ode.input_rates;
+        inputs.omega_ref = value;
+        rates.omega_ref = rate;
+        self.ramp_inputs(inputs, rates);
+    }
+
+    /// Advance to `t_end` with the inputs on their ramps.
+    fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
         let n = self.ode.dim();
         let x = &mut self.x[..n];
         let outcome = match &mut self.solver {
@@ -267,6 +358,7 @@ impl Simulator {
             waves: self.ode.waves.samples().collect(),
             wave_breaks: self.ode.waves.breaks().collect(),
             pending_breaks: self.ode.pending.iter().copied().collect(),
+            omega_set: self.omega_set().0,
         }
     }
 
@@ -291,6 +383,10 @@ impl Simulator {
             .restore(d.waves.iter().copied(), d.wave_breaks.iter().copied());
         self.ode.pending.clear();
         self.ode.pending.extend(d.pending_breaks.iter().copied());
+        if self.best_efficiency() {
+            self.ode.inputs.omega_ref = d.omega_set;
+            self.ode.input_rates.omega_ref = 0.0;
+        }
         Ok(())
     }
 }

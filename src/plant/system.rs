@@ -62,6 +62,8 @@ pub struct Algebraics<R = f64> {
     /// Waves leaving the ends (travelling wave only).
     pub W_plus: R,
     pub W_minus: R,
+    /// Reservoir head the efficiency is counted from (Parameters::gross_head).
+    pub h_0: R,
 }
 
 /// Why a step was ended early.
@@ -289,7 +291,7 @@ impl PlantOde {
             }
             TurbineModel::Hygov => {
                 a.q = x[FLOW];
-                let (dq, h) = hygov::flow_and_head(p.T_w, g, a.q);
+                let (dq, h) = hygov::flow_and_head(p.T_w, p.h_0, g, a.q);
                 d_flow = dq;
                 a.h = h;
                 a.P_m = ieee_power(p.A_t, p.q_nl, p.D_t, h, a.q, g, omega);
@@ -304,8 +306,8 @@ impl PlantOde {
         }
         if !uses_waterway(self.s.turbine) {
             // No tunnel or tank: the reservoir sits at the penstock inlet.
-            a.h_j = R::cst(1.0);
-            a.x_st = R::cst(1.0);
+            a.h_j = R::cst(p.gross_head(self.s.turbine));
+            a.x_st = a.h_j;
             a.q_hr = a.q;
             a.q_in = a.q;
         }
@@ -335,6 +337,7 @@ impl PlantOde {
         let gov = governor(gp, inputs.omega_ref, omega, w_dot, x[X_I], x[G]);
         a.u = gov.u;
         a.g_ref = gov.g_ref;
+        a.h_0 = R::cst(p.gross_head(self.s.turbine));
         if let Some(dx) = dx {
             dx[OMEGA] = a.domega_dt;
             dx[X_I] = gov.dx_i_dt;
@@ -342,7 +345,7 @@ impl PlantOde {
             dx[X_D] = if filtered { w_dot } else { zero };
             let waterway = uses_waterway(self.s.turbine);
             dx[Q_HR] = if waterway {
-                dq_hr_dt(p.T_w2, p.f_p2, q_hr, a.h_j)
+                dq_hr_dt(p.T_w2, p.f_p2, p.h_0, q_hr, a.h_j)
             } else {
                 zero
             };
@@ -566,9 +569,9 @@ impl<R: Real> Outputs<R> {
             kappa: a.kappa,
             eta_h: a.eta_h,
             // Mechanical power over the hydraulic power of the flow at the
-            // reservoir's gross head (1 pu).
+            // reservoir's gross head h_0.
             eta_total: if a.q.re() > 0.0 {
-                a.P_m * P_R / (a.q * p.P_hyd_base())
+                a.P_m * P_R / (a.q * a.h_0 * p.P_hyd_base())
             } else {
                 R::cst(0.0)
             },

@@ -1,12 +1,13 @@
 //! Reservoir, headrace tunnel and surge tank with throttle (MODEL.md section 3).
-//! States: tunnel flow q_hr and tank level x_st. Reservoir head is 1 pu.
+//! States: tunnel flow q_hr and tank level x_st. Reservoir head h_0 (pu of H_R,
+//! docs/model.md §12a).
 #![allow(non_snake_case)]
 
 use crate::numerics::dual::Real;
 
-/// T_w2*dq_hr/dt = 1 - h_j - f_p2*q_hr*|q_hr|.
-pub fn dq_hr_dt<R: Real>(T_w2: f64, f_p2: f64, q_hr: R, h_j: R) -> R {
-    (-h_j - q_hr * q_hr.abs() * f_p2 + 1.0) / T_w2
+/// T_w2*dq_hr/dt = h_0 - h_j - f_p2*q_hr*|q_hr|.
+pub fn dq_hr_dt<R: Real>(T_w2: f64, f_p2: f64, h_0: f64, q_hr: R, h_j: R) -> R {
+    (-h_j - q_hr * q_hr.abs() * f_p2 + h_0) / T_w2
 }
 
 /// C_s*dx_st/dt = q_hr - q_in.
@@ -33,9 +34,9 @@ pub fn inflow_from_wave<R: Real>(f_p0: f64, Z_0: f64, x_st: R, q_hr: R, W: R) ->
     q_hr - s
 }
 
-/// Steady state at flow q: no tank flow, x_st = h_j = 1 - f_p2*q|q|.
-pub fn steady_level(f_p2: f64, q: f64) -> f64 {
-    1.0 - f_p2 * q * q.abs()
+/// Steady state at flow q: no tank flow, x_st = h_j = h_0 - f_p2*q|q|.
+pub fn steady_level(f_p2: f64, h_0: f64, q: f64) -> f64 {
+    h_0 - f_p2 * q * q.abs()
 }
 
 #[cfg(test)]
@@ -60,9 +61,11 @@ mod tests {
     #[test]
     fn steady_state_has_zero_derivatives() {
         let q = 0.8;
-        let x_st = steady_level(0.02, q);
-        let h_j = junction_head(0.036, x_st, q, q);
-        assert_eq!(dx_st_dt(0.099, q, q), 0.0);
-        assert!(dq_hr_dt(4.34, 0.02, q, h_j).abs() < 1e-16);
+        for h_0 in [1.0, 0.8, 1.3] {
+            let x_st = steady_level(0.02, h_0, q);
+            let h_j = junction_head(0.036, x_st, q, q);
+            assert_eq!(dx_st_dt(0.099, q, q), 0.0);
+            assert!(dq_hr_dt(4.34, 0.02, h_0, q, h_j).abs() < 1e-16);
+        }
     }
 }

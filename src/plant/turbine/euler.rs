@@ -62,11 +62,12 @@ impl Euler {
         }
     }
 
-    /// Steady flow with the waterway's friction F = f_p1 + f_p2 (plant base):
-    /// 0 = m*(1 - F*r^2*q_t^2) - q_t^2/kappa^2 - sigma*(omega^2 - 1), solved
-    /// in a form that is finite at kappa = 0. `m`, `r` as in MODEL.md.
-    pub fn steady_flow(&self, kappa: f64, omega: f64, m: f64, r: f64, F: f64) -> f64 {
-        let drive = m - self.centrifugal_head(omega);
+    /// Steady flow with the waterway's friction F = f_p1 + f_p2 (plant base)
+    /// from the reservoir head h_0:
+    /// 0 = m*(h_0 - F*r^2*q_t^2) - q_t^2/kappa^2 - sigma*(omega^2 - 1), solved
+    /// in a form that is finite at kappa = 0. `m`, `r` as in docs/model.md §4.
+    pub fn steady_flow(&self, kappa: f64, omega: f64, m: f64, r: f64, F: f64, h_0: f64) -> f64 {
+        let drive = m * h_0 - self.centrifugal_head(omega);
         if drive <= 0.0 {
             return 0.0;
         }
@@ -88,16 +89,16 @@ mod tests {
         assert!((p.P_m - 1.0).abs() < 1e-14);
         assert!((e.eta_h(p.m_s, 1.0, 1.0) - e.eta_R).abs() < 1e-14);
         // and the momentum equation is at rest there without friction (D1).
-        let q_t = e.steady_flow(1.0, 1.0, 1.0, 0.9, 0.0);
+        let q_t = e.steady_flow(1.0, 1.0, 1.0, 0.9, 0.0, 1.0);
         assert!((q_t - 1.0).abs() < 1e-15);
     }
 
     #[test]
     fn higher_speed_passes_less_water() {
         let e = Euler::new(0.376, 0.906, 0.738, 0.369);
-        let lo = e.steady_flow(0.7, 0.9, 1.0, 0.9, 0.069);
-        let hi = e.steady_flow(0.7, 1.1, 1.0, 0.9, 0.069);
+        let lo = e.steady_flow(0.7, 0.9, 1.0, 0.9, 0.069, 1.0);
+        let hi = e.steady_flow(0.7, 1.1, 1.0, 0.9, 0.069, 1.0);
         assert!(hi < lo);
-        assert_eq!(e.steady_flow(0.0, 1.0, 1.0, 0.9, 0.069), 0.0);
+        assert_eq!(e.steady_flow(0.0, 1.0, 1.0, 0.9, 0.069, 1.0), 0.0);
     }
 }

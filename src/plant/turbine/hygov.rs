@@ -1,15 +1,15 @@
-//! Hygov (Kundur): inelastic column from a constant head of 1, no surge tank,
-//! tunnel or friction. T_w*dq/dt = 1 - h, h = q|q|/g^2.
+//! Hygov (Kundur): inelastic column from the reservoir head h_0 (1 in the
+//! paper), no surge tank, tunnel or friction. T_w*dq/dt = h_0 - h, h = q|q|/g^2.
 #![allow(non_snake_case)]
 
 use super::orifice_flow_rate;
 use crate::numerics::dual::Real;
 
-/// dq/dt and the head h = 1 - T_w*dq/dt, equal to q|q|/g^2 above the
+/// dq/dt and the head h = h_0 - T_w*dq/dt, equal to q|q|/g^2 above the
 /// quasi-static opening and finite at g = 0.
-pub fn flow_and_head<R: Real>(T_w: f64, g: R, q: R) -> (R, R) {
-    let dq = orifice_flow_rate(T_w, g, R::cst(1.0), q);
-    (dq, -(dq * T_w) + 1.0)
+pub fn flow_and_head<R: Real>(T_w: f64, h_0: f64, g: R, q: R) -> (R, R) {
+    let dq = orifice_flow_rate(T_w, g, R::cst(h_0), q);
+    (dq, -(dq * T_w) + h_0)
 }
 
 #[cfg(test)]
@@ -18,10 +18,10 @@ mod tests {
 
     #[test]
     fn head_is_the_valve_law() {
-        let (dq, h) = flow_and_head(1.211, 0.6, 0.5);
+        let (dq, h) = flow_and_head(1.211, 1.0, 0.6, 0.5);
         assert!((h - (0.5f64 / 0.6).powi(2)).abs() < 1e-14);
         assert!((dq - (1.0 - h) / 1.211).abs() < 1e-15);
-        let (dq, h) = flow_and_head(1.211, 0.6, 0.6);
+        let (dq, h) = flow_and_head(1.211, 1.0, 0.6, 0.6);
         assert!(dq.abs() < 1e-16 && (h - 1.0).abs() < 1e-15);
     }
 }

@@ -32,7 +32,7 @@ test: venv
 model-description: fmu
 	python3 -c "import zipfile; open('modelDescription/modelDescription.xml', 'wb').write(zipfile.ZipFile('$(FMU)').read('modelDescription.xml'))"
 
-# Benchmarks (issue 6; not part of `make test`): criterion micro-benchmarks,
+# Benchmarks (docs/performance.md; not part of `make test`): criterion micro-benchmarks,
 # the Rust FMI host, scipy and FMPy side by side; report in target/bench/report.md.
 .PHONY: bench
 bench: venv fmu
@@ -40,7 +40,7 @@ bench: venv fmu
 	cargo bench --bench fmu_host
 	$(PY) scripts/bench_report.py --fmu $(FMU) --out target/bench/report.md
 
-# Robustness (issue 7, docs/robustness.md), part of `make test`: bounded
+# Robustness (docs/robustness.md), part of `make test`: bounded
 # libFuzzer runs (FUZZ_SECONDS per target, default 60), a 6 h soak alone in
 # its process (VmRSS is its own), valgrind memcheck over an FMPy run.
 # `make soak VSHP_SOAK_HOURS=24` is the full 24 h soak (about 1-3 minutes).
@@ -57,7 +57,7 @@ soak:
 valgrind: venv fmu
 	scripts/valgrind_fmpy.sh
 
-# Paper reproduction (issue 4; not part of `make test`, whose pytest run
+# Paper reproduction (docs/model.md §11; not part of `make test`, whose pytest run
 # already covers the pipeline in tests/python/test_analysis_*.py): S1-S3,
 # F1, claim 8 and, once the FMU has Model Exchange, E1-E3. Figures in
 # docs/figures/, CSV/JSON in results/paper/, report docs/paper-reproduction.md.

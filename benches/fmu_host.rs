@@ -1,4 +1,4 @@
-//! The FMU through a thin Rust host (scenario S2 of MODEL.md section 11:
+//! The FMU through a thin Rust host (scenario S2 of docs/model.md §11:
 //! P_g 0.9 -> 0.3 at t = 5 s, omega_ref = 1, 300 s, 10 ms communication
 //! steps): cost of fmi2DoStep, real-time factor, scaling with the number of
 //! instances and threads, and with the lumped tanh order.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{d89a5561-f268-6b69-17af-787d33f47c0c}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{dee587ec-e190-ffe5-5d43-c866e23c3da6}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -131,7 +131,7 @@
     <ScalarVariable name="sigma" valueReference="26" description="Euler turbine centrifugal head constant" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.369"/>
     </ScalarVariable>
-    <ScalarVariable name="T_wt" valueReference="27" description="Water starting time of the Euler momentum equation (MODEL.md D7)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_wt" valueReference="27" description="Water starting time of the Euler momentum equation (docs/model.md D7)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="100.0" start="1.211"/>
     </ScalarVariable>
     <ScalarVariable name="T_a" valueReference="28" description="Mechanical starting time of turbine and generator" causality="parameter" variability="fixed" initial="exact">

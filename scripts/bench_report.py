@@ -1,4 +1,4 @@
-"""Side by side, in one run (issue 6): scipy solve_ivp vs the FMU through the
+"""Side by side, in one run (docs/performance.md): scipy solve_ivp vs the FMU through the
 Rust host, FMPy vs the Rust host, the FLOP count of one RHS evaluation vs its
 measured cost, with the targets. Reads target/criterion (cargo bench --bench
 plant) and target/bench/rust_host.json (cargo bench --bench fmu_host), runs

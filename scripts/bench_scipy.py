@@ -1,6 +1,6 @@
-"""Scenario S2 (MODEL.md section 11) for Euler + travelling wave, written the
+"""Scenario S2 (docs/model.md §11) for Euler + travelling wave, written the
 way a researcher would first write it: a Python right-hand side of the same
-equations (MODEL.md sections 3-6, the FMU's decisions D1-D8) integrated by
+equations (docs/model.md §3-§6, the FMU's decisions D1-D8) integrated by
 scipy's solve_ivp (RK45, rtol = atol = 1e-6, max_step = 5 ms like the FMU).
 
 The penstock delay W+-(t - T_e) comes from a history that the right-hand
@@ -18,7 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-# Parameters of MODEL.md section 2 (defaults).
+# Parameters of docs/model.md §2 (defaults).
 Q_R, H_R, Q_Rt, H_Rt = 170.0, 425.0, 153.0, 425.0
 T_w, T_e, f_p1, f_p0, C_s, T_w2, f_p2 = 1.211, 0.126, 0.049, 0.036, 0.099, 4.34, 0.020
 psi, xi, alpha_1R, sigma, T_wt, T_a = 0.376, 0.906, 0.738, 0.369, 1.211, 20.0

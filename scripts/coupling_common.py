@@ -1,6 +1,6 @@
 """Co-simulation of the VSHP FMU with a generator model outside it.
 
-The generator owns the inertia (MODEL.md section 5, external shaft):
+The generator owns the inertia (docs/model.md §5, external shaft):
 
     T_a * omega * domega/dt = P_m - P_g
 
@@ -14,7 +14,7 @@ received; with them the FMU ramps omega_shaft at domega/dt
 (fmi2SetRealInputDerivatives) and the generator extrapolates P_m with the
 FMU's dP_m/dt (fmi2GetRealOutputDerivatives).
 
-Scenario S1 (MODEL.md section 11): Euler turbine, travelling-wave penstock,
+Scenario S1 (docs/model.md §11): Euler turbine, travelling-wave penstock,
 P_g 0.5 -> 0.9 at t = 5 s, omega_ref = 1. The reference is the monolithic
 run: the same FMU with its internal shaft.
 """

@@ -25,7 +25,7 @@ def write(target, name, data):
 
 def swap_first_waves(data, n_vars):
     """The state with its first two wave-history samples swapped (times no
-    longer increasing): the fuzz find of issue 7, kept as a regression seed."""
+    longer increasing): a fuzzing find (docs/robustness.md), kept as a regression seed."""
     u32 = lambda i: int.from_bytes(data[i:i + 4], "little")
     u64 = lambda i: int.from_bytes(data[i:i + 8], "little")
     model = 16 + u32(12) + 1 + 8 + 1 + 8 + 8

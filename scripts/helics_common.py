@@ -1,4 +1,4 @@
-"""Shared pieces of the HELICS federation (issue 5, step 4; docs/coupling.md, HELICS).
+"""Shared pieces of the HELICS federation (docs/coupling.md, HELICS).
 
 The federation: one broker, one hydro federate per plant (VSHP.fmu, internal shaft,
 scripts/helics_hydro.py) and a generator federate (Generator.fmu instances,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Scenario S1 of MODEL.md section 11 through the packaged FMU with FMPy:
+"""Scenario S1 of docs/model.md §11 through the packaged FMU with FMPy:
 Euler turbine, travelling-wave penstock, P_g 0.5 -> 0.9 at t = 5 s,
 omega_ref = 1, 300 s, 10 ms communication step. Writes S1.csv and S1.png."""
 

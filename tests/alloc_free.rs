@@ -1,4 +1,4 @@
-//! No heap allocation in fmi2DoStep after initialisation (issue 6): a
+//! No heap allocation in fmi2DoStep after initialisation (docs/performance.md): a
 //! counting global allocator watches every fmi2DoStep call, through the
 //! exported C functions, during scenario S2 (P_g 0.9 -> 0.3 at t = 5 s,
 //! 10 ms communication steps) for every turbine model, penstock and solver.

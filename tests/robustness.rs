@@ -1,5 +1,5 @@
 //! Robustness of the FMU through its real C ABI (`vshp::fmi2::abi`), as a host
-//! would call it (issue 7): the bad-input matrix, fault scenarios, a soak,
+//! would call it (docs/robustness.md): the bad-input matrix, fault scenarios, a soak,
 //! threads, and damaged serialized states. docs/robustness.md lists what each
 //! test checks and the counts measured.
 //!
@@ -503,7 +503,7 @@ fn bad_inputs_while_stepping_are_refused_and_change_nothing() {
     assert!(r.wrong.is_empty(), "{:#?}", r.wrong);
 }
 
-/// MODEL.md section 8: the message names the variable, the value and the
+/// docs/model.md §8: the message names the variable, the value and the
 /// valid range, also for NaN/Inf and the wrong-type setters.
 #[test]
 fn refusal_messages_name_variable_value_and_range() {
@@ -804,7 +804,7 @@ fn reverse_flow_through_the_euler_turbine_is_discarded() {
 /// equilibrium at omega = 0.901 exists (initialisation accepts it), but the
 /// reference step 1.085 -> 0.901 under that load stalls the Euler turbine
 /// (the guide vanes' rate limit cannot keep up as the power falls with the
-/// speed). The outcome is a clear fmi2Discard, as MODEL.md section 8 asks.
+/// speed). The outcome is a clear fmi2Discard, as docs/model.md §8 asks.
 #[test]
 fn large_omega_ref_step_at_high_load_stalls_with_a_clear_discard() {
     let (s, trace) = run_watched(

@@ -1,4 +1,4 @@
-"""The waterway from drawings instead of time constants (MODEL.md section 2):
+"""The waterway from drawings instead of time constants (docs/model.md §2):
 start values for the FMU's per-unit parameters from lengths, areas, wave
 speed, diameters and Darcy friction factors.
 

@@ -1,6 +1,6 @@
 """Driving the packaged VSHP FMU through FMPy's low-level API.
 
-Names are the FMU's interface contract (MODEL.md section 9); the state
+Names are the FMU's interface contract (docs/model.md §9); the state
 layout is that of src/plant/system.rs (docs/model.md, "State vector").
 """
 
@@ -56,7 +56,7 @@ def penstock_key(penstock) -> str:
 
 
 def structure_of(params: dict) -> dict:
-    """Structural choices with the FMU's defaults (MODEL.md section 2)."""
+    """Structural choices with the FMU's defaults (docs/model.md §2)."""
     return {
         "turbine": model_key(params.get("turbine_model", 1)),
         "penstock": penstock_key(params.get("penstock_model", 2)),

@@ -1,6 +1,6 @@
 """Linearisation through the FMU's Model Exchange interface.
 
-`linearise` uses fmi2GetDirectionalDerivative, which the issue requires to be
+`linearise` uses fmi2GetDirectionalDerivative, which the project requires to be
 exact (analytic or forward-mode AD inside the FMU). It never falls back to
 finite differences: when the FMU offers no Model Exchange, or no directional
 derivatives, it raises `ModelExchangeUnavailable`.
@@ -11,7 +11,7 @@ by the tests to validate the exact one; it needs Model Exchange too (Co-
 Simulation has no fmi2GetDerivatives).
 
 The operating point is the equilibrium the FMU computes at
-ExitInitializationMode for the inputs (P_g, omega_ref) (MODEL.md section 7).
+ExitInitializationMode for the inputs (P_g, omega_ref) (docs/model.md §7).
 States a model does not use are held constant by the FMU (zero rows and
 columns); they are dropped from A, B, C (the full matrices stay available).
 """
@@ -70,10 +70,10 @@ def require_model_exchange(fmu_path, directional=True):
     md, _ = F.unpacked(str(fmu_path))
     if md.modelExchange is None:
         raise ModelExchangeUnavailable(
-            f"{fmu_path} has no Model Exchange interface yet (issue 4, part 1): the "
+            f"{fmu_path} has no Model Exchange interface: the "
             "eigen analysis needs fmi2GetDerivatives and the exact "
             "fmi2GetDirectionalDerivative. Finite differences of Co-Simulation runs are "
-            "deliberately not substituted (the issue requires exact Jacobians).")
+            "deliberately not substituted (the analysis requires exact Jacobians).")
     if directional and not md.modelExchange.providesDirectionalDerivative:
         raise ModelExchangeUnavailable(
             f"{fmu_path} offers Model Exchange without providesDirectionalDerivative=\"true\": "

@@ -1,4 +1,4 @@
-"""Scenarios S1-S3 (step responses) and F1 (efficiency curves) of MODEL.md
+"""Scenarios S1-S3 (step responses) and F1 (efficiency curves) of docs/model.md
 section 11 through the FMU's Co-Simulation interface, and the stall demo of
 claim 8."""
 
@@ -14,11 +14,11 @@ from .linear import write_rows_csv
 
 STEP_OUTPUTS = ["omega", "P_m", "g", "h", "q", "T_m", "h_j", "x_st", "q_hr", "eta_h",
                 "eta_total", "g_ref"]
-STEP_PENSTOCK = "travelling_wave"  # MODEL.md default; the paper's non-linear model
+STEP_PENSTOCK = "travelling_wave"  # the FMU's default; the paper's non-linear model
 
 
 def scenario_setup(sid: str) -> dict:
-    """Initial inputs, the step and which models (MODEL.md section 11)."""
+    """Initial inputs, the step and which models (docs/model.md §11)."""
     if sid == "S1":
         return dict(models=["euler"], inputs={"P_g": 0.5, "omega_ref": 1.0},
                     step={"P_g": 0.9}, t_step=5.0, stop=300.0,

@@ -1,4 +1,4 @@
-"""E1-E3 of MODEL.md section 11: eigenvalue sweeps over P* and omega* and the
+"""E1-E3 of docs/model.md §11: eigenvalue sweeps over P* and omega* and the
 participation matrices, on the lumped tanh penstock (order 1, the paper's
 fourth-order form), through `linearise` (Model Exchange, exact Jacobians)."""
 

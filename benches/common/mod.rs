@@ -1,4 +1,4 @@
-//! Shared set-up of the benchmarks: scenario S2 of MODEL.md section 11
+//! Shared set-up of the benchmarks: scenario S2 of docs/model.md §11
 //! (P_g 0.9 -> 0.3 at t = 5 s, omega_ref = 1, 300 s) at the Rust level.
 #![allow(dead_code, non_snake_case)]
 

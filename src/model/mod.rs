@@ -25,7 +25,7 @@ const _: () = assert!(N - Var::der_omega as usize == crate::plant::system::NX_MA
 
 const N: usize = VARIABLES.len();
 
-/// Default relative tolerance when the host gives none (MODEL.md section 7).
+/// Default relative tolerance when the host gives none (docs/model.md §7).
 const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// The inputs, in the order of `Ramps`.

@@ -2,7 +2,7 @@
 //! (written by build.rs) and the runtime's value references both come.
 //!
 //! Value reference = position in the table, so the enum `Var` *is* the list
-//! of value references. Names are the contract of MODEL.md section 9.
+//! of value references. Names are the contract of docs/model.md §9.
 
 use super::vardef::{Causality, Initial, Kind, UnitDef, VarDef, Variability};
 
@@ -199,14 +199,14 @@ macro_rules! variables {
 const BIG: f64 = 1e6;
 
 variables! {
-    // Structural parameters (MODEL.md section 9).
+    // Structural parameters (docs/model.md §9).
     turbine_model => structural(1, 1, 4, "Turbine model: 1 Euler, 2 IEEE, 3 Hygov, 4 Linearised");
     penstock_model => structural(2, 1, 3, "Penstock model: 1 rigid, 2 travelling_wave, 3 lumped_tanh");
     shaft_model => structural(1, 1, 2, "Shaft: 1 internal (inertia in the FMU), 2 external (input omega_shaft)");
     solver => structural(1, 1, 2, "Integrator: 1 adaptive Dormand-Prince 5(4), 2 fixed-step RK4");
     tanh_order => structural(1, 1, TANH_ORDER_MAX as i32, "Order n of the lumped tanh penstock (2n+2 states)");
     max_step => fixed(0.005, 1e-6, 1.0, "s", "Internal step of RK4; upper bound of the adaptive step");
-    // Bases (MODEL.md section 1).
+    // Bases (docs/model.md §1).
     Q_R => fixed(170.0, 1e-3, BIG, "m3/s", "Plant rated flow (base of q)");
     H_R => fixed(425.0, 1e-3, BIG, "m", "Plant rated head (base of h)");
     Q_Rt => fixed(153.0, 1e-3, BIG, "m3/s", "Turbine rated flow (base of q_t)");
@@ -214,7 +214,7 @@ variables! {
     n_R => fixed(750.0, 1e-3, BIG, "rpm", "Rated speed (omega = 1)");
     rho => fixed(1000.0, 1.0, 2000.0, "kg/m3", "Water density");
     g_grav => fixed(9.81, 0.1, 100.0, "m/s2", "Gravitational acceleration");
-    // Waterway (MODEL.md sections 2 and 3).
+    // Waterway (docs/model.md §2, §3).
     T_w => fixed(1.211, 1e-3, 100.0, "s", "Penstock water starting time");
     T_e => fixed(0.126, 1e-4, 10.0, "s", "Penstock wave travel time L/a");
     f_p1 => fixed(0.049, 0.0, 10.0, "1", "Penstock friction coefficient");
@@ -231,12 +231,12 @@ variables! {
     xi => fixed(0.906, 1e-3, 10.0, "1", "Euler turbine constant xi (runner inlet)");
     alpha_1R => fixed(0.738, 1e-3, std::f64::consts::FRAC_PI_2, "rad", "Guide vane outlet angle at the rated point");
     sigma => fixed(0.369, 0.0, 10.0, "1", "Euler turbine centrifugal head constant");
-    T_wt => fixed(1.211, 1e-3, 100.0, "s", "Water starting time of the Euler momentum equation (MODEL.md D7)");
+    T_wt => fixed(1.211, 1e-3, 100.0, "s", "Water starting time of the Euler momentum equation (docs/model.md D7)");
     // Shaft.
     T_a => fixed(20.0, 1e-3, 1000.0, "s", "Mechanical starting time of turbine and generator");
     omega_min => fixed(0.2, 0.0, 10.0, "1", "Lowest speed before the simulation stops (stall)");
     omega_max => fixed(2.0, 0.0, 10.0, "1", "Highest speed before the simulation stops (runaway)");
-    // Governor (MODEL.md section 6).
+    // Governor (docs/model.md §6).
     k_p => tunable(1.80, 0.0, 100.0, "1", "Governor proportional gain");
     k_i => tunable(0.172, 0.0, 100.0, "1/s", "Governor integral gain");
     k_d => tunable(0.696, 0.0, 100.0, "s", "Governor derivative gain (on measured speed)");
@@ -249,11 +249,11 @@ variables! {
     Z_0 => calculated("1", "Penstock surge impedance T_w/T_e");
     P_R => calculated("W", "Rated power eta_R*rho*g_grav*Q_Rt*H_Rt");
     eta_R => calculated("1", "Euler hydraulic efficiency at the rated point xi/cos(alpha_1R) - psi");
-    // Inputs (MODEL.md section 5).
+    // Inputs (docs/model.md §5).
     P_g => input(0.6, -2.0, 2.0, "Power drawn by the generator/converter (pu of P_R)");
     omega_ref => input(1.0, 0.2, 2.0, "Speed reference of the governor (pu of n_R)");
     omega_shaft => input(1.0, 0.0, 3.0, "Shaft speed from an external generator model (shaft_model = 2)");
-    // Outputs (MODEL.md section 9).
+    // Outputs (docs/model.md §9).
     omega => output("1", "Turbine speed (pu of n_R)");
     speed_rpm => output("rpm", "Turbine speed");
     P_m => output("1", "Mechanical power (pu of P_R)");

@@ -1,4 +1,4 @@
-//! Equilibrium start (MODEL.md section 7): the opening g0 at which the plant
+//! Equilibrium start (docs/model.md §7): the opening g0 at which the plant
 //! delivers P_g at the given speed with every derivative zero.
 #![allow(non_snake_case)]
 

@@ -1,4 +1,4 @@
-//! PID governor without permanent droop (MODEL.md section 6, Figure figgov).
+//! PID governor without permanent droop (docs/model.md §6).
 #![allow(non_snake_case)]
 
 use super::InvalidParameter;
@@ -68,7 +68,7 @@ pub struct GovernorOut<R = f64> {
 
 /// Width of the band in u over which the anti-windup switch acts (pu).
 ///
-/// MODEL.md's rule stops the integrator exactly when u crosses a limit with e
+/// The anti-windup rule of docs/model.md §6 stops the integrator exactly when u crosses a limit with e
 /// pushing outwards. When u then rests on the limit, the right-hand side
 /// switches on and off at every step (a sliding mode) and an adaptive
 /// integrator crawls across the switches. Fading the integration out over
@@ -78,7 +78,7 @@ pub struct GovernorOut<R = f64> {
 /// integrators resolve. Away from the limits the rule is exact (decision D14).
 pub const WINDUP_BAND: f64 = 1e-4;
 
-/// 1 where the integrator runs, 0 where the rule of MODEL.md stops it, and a
+/// 1 where the integrator runs, 0 where the rule of docs/model.md §6 stops it, and a
 /// linear fade over `WINDUP_BAND` in between.
 fn integration_factor<R: Real>(p: &GovernorParams, u: R, e: R) -> R {
     if e.re() > 0.0 {

@@ -1,6 +1,6 @@
-//! The hydropower plant of MODEL.md: waterway, penstock, turbine, governor and
+//! The hydropower plant of docs/model.md: waterway, penstock, turbine, governor and
 //! shaft, as plain Rust that knows nothing of FMI. Symbols are those of
-//! MODEL.md (hence the non-snake-case names); everything is per unit.
+//! docs/model.md (hence the non-snake-case names); everything is per unit.
 #![allow(non_snake_case)]
 
 pub mod equilibrium;
@@ -15,7 +15,7 @@ pub mod waterway;
 pub use simulator::{Simulator, StepError};
 pub use system::{Outputs, PlantOde};
 
-/// Parameters of MODEL.md section 2 plus the bases of section 1.
+/// Parameters of docs/model.md §2 plus the bases of §1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameters {
     pub Q_R: f64,
@@ -47,7 +47,7 @@ pub struct Parameters {
 }
 
 impl Default for Parameters {
-    /// The paper's appendix table (MODEL.md section 2).
+    /// The paper's appendix table (docs/model.md §2).
     fn default() -> Self {
         Parameters {
             Q_R: 170.0,
@@ -161,7 +161,7 @@ impl Default for Structure {
     }
 }
 
-/// The plant's inputs (MODEL.md section 5).
+/// The plant's inputs (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs<R = f64> {
     pub P_g: R,
@@ -196,7 +196,7 @@ pub const TANH_ORDER_MAX: usize = 8;
 pub struct InvalidParameter(pub String);
 
 impl Parameters {
-    /// Checks of MODEL.md section 8 that involve more than one variable or a
+    /// Checks of docs/model.md §8 that involve more than one variable or a
     /// strict bound; single-variable ranges are the interface table's job.
     pub fn validate(&self, s: &Structure) -> Result<(), InvalidParameter> {
         let strictly_positive = [

@@ -1,4 +1,4 @@
-//! Penstock variants (MODEL.md section 3): rigid column, exact travelling
+//! Penstock variants (docs/model.md §3): rigid column, exact travelling
 //! wave, and the lumped tanh approximation of the paper (Figure figpd).
 #![allow(non_snake_case)]
 
@@ -167,7 +167,7 @@ mod tests {
         (yr, yi)
     }
 
-    /// T_n(j*x) from the product formula of MODEL.md (purely imaginary).
+    /// T_n(j*x) from the product formula of docs/model.md §3 (purely imaginary).
     fn product_formula(n: usize, x: f64) -> f64 {
         let pi = std::f64::consts::PI;
         let num: f64 = (1..=n)

@@ -1,4 +1,4 @@
-//! Shaft (MODEL.md section 5): power form of the swing equation.
+//! Shaft (docs/model.md §5): power form of the swing equation.
 #![allow(non_snake_case)]
 
 use crate::numerics::dual::Real;

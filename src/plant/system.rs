@@ -27,7 +27,7 @@ pub const CORE: usize = PD;
 pub const NX_MAX: usize = CORE + PD_STATES_MAX;
 
 /// Flow through the Euler turbine below which the runner would pump
-/// (not modelled): the step is ended (MODEL.md section 8).
+/// (not modelled): the step is ended (docs/model.md §8).
 pub const Q_T_REVERSE: f64 = -0.01;
 
 /// Wave history samples recorded per accepted step (at quarter steps, from
@@ -375,7 +375,7 @@ impl PlantOde {
         [h_j + self.Z_0 * q_in, W_minus]
     }
 
-    /// Checks of MODEL.md section 8 on an accepted state.
+    /// Checks of docs/model.md §8 on an accepted state.
     pub(crate) fn check(&self, t: f64, x: &[f64]) -> Option<StopReason> {
         if x.iter().any(|v| !v.is_finite()) {
             return Some(StopReason::NotFinite);
@@ -517,7 +517,7 @@ impl OdeSystem for PlantOde {
     }
 }
 
-/// User-facing outputs of MODEL.md section 9.
+/// User-facing outputs of docs/model.md §9.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs<R = f64> {
     pub omega: R,

@@ -1,4 +1,4 @@
-//! Reservoir, headrace tunnel and surge tank with throttle (MODEL.md section 3).
+//! Reservoir, headrace tunnel and surge tank with throttle (docs/model.md §3).
 //! States: tunnel flow q_hr and tank level x_st. Reservoir head is 1 pu.
 #![allow(non_snake_case)]
 

@@ -1,7 +1,7 @@
 """Helpers for the independent physics checks: a thin driver of the packaged
-FMU (FMPy's low-level CS API) and reference models written from MODEL.md.
+FMU (FMPy's low-level CS API) and reference models written from docs/model.md.
 
-Nothing here reads the Rust sources: the equations are those of MODEL.md
+Nothing here reads the Rust sources: the equations are those of docs/model.md
 sections 3-8, so a disagreement between the FMU and these references points
 at one of the two, never at a shared mistake.
 """
@@ -22,7 +22,7 @@ TURBINES = {"euler": 1, "ieee": 2, "hygov": 3, "linearised": 4}
 PENSTOCKS = {"rigid": 1, "travelling_wave": 2, "lumped_tanh": 3}
 ADAPTIVE, RK4 = 1, 2
 
-# Every Real output of MODEL.md section 9 (checked against the FMU in
+# Every Real output of docs/model.md §9 (checked against the FMU in
 # `outputs_of`).
 OUTPUTS = [
     "omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
@@ -47,7 +47,7 @@ class Plant:
 
     `params` maps names of parameters (Real or Integer, by the model
     description's type) to values; `inputs` are the input values at
-    ExitInitializationMode, which fix the equilibrium (MODEL.md section 7).
+    ExitInitializationMode, which fix the equilibrium (docs/model.md §7).
     """
 
     def __init__(self, fmu_path, params=None, inputs=None, tolerance=1e-6, name="physics"):
@@ -120,9 +120,9 @@ def simulate(fmu_path, names, stop, dt, params=None, inputs=None, events=None, t
     return t, dict(zip(names, Y.T))
 
 
-# --- Reference models written from MODEL.md ---------------------------------
+# --- Reference models written from docs/model.md --------------------------
 
-# MODEL.md section 2 defaults (the paper's appendix table).
+# docs/model.md §2 defaults (the paper's appendix table).
 DEFAULTS = dict(
     T_w=1.211, T_e=0.126, f_p1=0.049, f_p0=0.036, C_s=0.099, T_w2=4.34, f_p2=0.020,
     A_t=1.075, q_nl=0.07, D_t=0.5, psi=0.376, xi=0.906, alpha_1R=0.738, sigma=0.369,
@@ -133,7 +133,7 @@ DEFAULTS = dict(
 
 
 def eta_R(p=DEFAULTS):
-    """Euler hydraulic efficiency at the rated point (MODEL.md section 1)."""
+    """Euler hydraulic efficiency at the rated point (docs/model.md §1)."""
     return p["xi"] / math.cos(p["alpha_1R"]) - p["psi"]
 
 
@@ -193,7 +193,7 @@ def simpson(y, dt):
 
 def euler_rigid_energy(p, s):
     """Energy balance of Euler + rigid penstock in the plant hydraulic base
-    rho*g*Q_R*H_R, from the momentum equations of MODEL.md sections 3-5.
+    rho*g*Q_R*H_R, from the momentum equations of docs/model.md §3-§5.
 
     `s` holds output arrays (q_hr, q_in, q, q_t, kappa, omega, P_m, x_st) and
     P_g. Multiplying each momentum equation by its flow gives

@@ -1,4 +1,4 @@
-"""Waterway start values from drawings: the formulas of MODEL.md section 2
+"""Waterway start values from drawings: the formulas of docs/model.md §2
 checked by hand, and accepted by the FMU (whose Z_0 = T_w/T_e follows)."""
 
 import math

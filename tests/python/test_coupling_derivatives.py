@@ -1,5 +1,5 @@
 """fmi2GetRealOutputDerivatives and fmi2SetRealInputDerivatives through
-FMPy's low-level API (issue 5, step 1)."""
+FMPy's low-level API (docs/coupling.md)."""
 
 import sys
 

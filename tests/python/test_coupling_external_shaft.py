@@ -1,5 +1,5 @@
 """External shaft (shaft_model = 2) coupled with an inertia in Python
-reproduces the internal-shaft run of S1 (issue 5, steps 2 and 3)."""
+reproduces the internal-shaft run of S1 (docs/coupling.md)."""
 
 import sys
 

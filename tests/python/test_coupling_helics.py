@@ -1,4 +1,4 @@
-"""VSHP.fmu as a HELICS federate (issue 5, step 4; docs/coupling.md, HELICS).
+"""VSHP.fmu as a HELICS federate (docs/coupling.md, HELICS).
 
 A broker and the federates run as separate processes on 127.0.0.1
 (scripts/helics_run.py). The federation's coupling is Jacobi, as the single-process

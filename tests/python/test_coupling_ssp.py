@@ -1,5 +1,5 @@
 """Generator.fmu on its own and with VSHP.fmu as an SSP system run by FMPy
-(issue 5, step 4)."""
+(docs/coupling.md)."""
 
 import pathlib
 import sys

@@ -1,5 +1,5 @@
 """Linearised turbine + internal shaft + PID governor against scipy on the
-ODEs of MODEL.md sections 4-6 (T_d = 0: w' is domega/dt of the shaft)."""
+ODEs of docs/model.md §4-§6 (T_d = 0: w' is domega/dt of the shaft)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Integrator checks through the FMU (MODEL.md section 7): RK4's order, the
+"""Integrator checks through the FMU (docs/model.md §7): RK4's order, the
 adaptive tolerance, and independence of the communication step."""
 
 import time
@@ -87,7 +87,7 @@ def s2_cpu_seconds(fmu_path, tolerance, budget):
 
 def test_sliding_on_vane_limit_stays_affordable(fmu_path):
     """S2 proper (P_g 0.9 -> 0.3): the vanes close and the PID output u sits
-    on g_min while the conditional anti-windup of MODEL.md section 6
+    on g_min while the conditional anti-windup of docs/model.md §6
     switches dx_i/dt between k_i*e and 0 (a sliding mode, t ~ 21-30 s). A
     5th-order adaptive method should pay ~100^(1/5) = 2.5x for 1e-10
     instead of 1e-8; 10x is allowed. (Measured: the cost grows ~10x per

@@ -1,4 +1,4 @@
-"""Scenarios S1-S3 of MODEL.md section 11 through the FMU: finite throughout,
+"""Scenarios S1-S3 of docs/model.md §11 through the FMU: finite throughout,
 and ending in the equilibrium of the final inputs."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Equilibrium start (MODEL.md section 7): the Euler rated point by hand,
+"""Equilibrium start (docs/model.md §7): the Euler rated point by hand,
 and flat starts that must not move."""
 
 import math

@@ -1,4 +1,4 @@
-"""Travelling-wave penstock against water-hammer theory (MODEL.md section 3):
+"""Travelling-wave penstock against water-hammer theory (docs/model.md §3):
 frictionless line, tank so large (C_s = 1e6, the table's maximum) that the
 junction is a constant-head boundary."""
 

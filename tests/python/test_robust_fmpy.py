@@ -1,4 +1,4 @@
-"""Robustness through FMPy's own high-level host (issue 7): a Discard in the
+"""Robustness through FMPy's own high-level host (docs/robustness.md): a Discard in the
 middle of simulate_fmu ends the run cleanly with finite outputs up to the
 last successful time; refused start values are reported, not crashed on.
 The bad-input matrix, fault scenarios, soak and threads are in

@@ -1,4 +1,4 @@
-//! Euler turbine equations (Nielsen; MODEL.md section 4, decisions D1, D2, D7).
+//! Euler turbine equations (Nielsen; docs/model.md §4, decisions D1, D2, D7).
 #![allow(non_snake_case)]
 
 use super::through_opening;
@@ -64,7 +64,7 @@ impl Euler {
 
     /// Steady flow with the waterway's friction F = f_p1 + f_p2 (plant base):
     /// 0 = m*(1 - F*r^2*q_t^2) - q_t^2/kappa^2 - sigma*(omega^2 - 1), solved
-    /// in a form that is finite at kappa = 0. `m`, `r` as in MODEL.md.
+    /// in a form that is finite at kappa = 0. `m`, `r` as in docs/model.md §1.
     pub fn steady_flow(&self, kappa: f64, omega: f64, m: f64, r: f64, F: f64) -> f64 {
         let drive = m - self.centrifugal_head(omega);
         if drive <= 0.0 {

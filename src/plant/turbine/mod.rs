@@ -1,4 +1,4 @@
-//! The four turbine models of MODEL.md section 4.
+//! The four turbine models of docs/model.md §4.
 #![allow(non_snake_case)]
 
 pub mod euler;

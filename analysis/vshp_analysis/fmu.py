@@ -1,7 +1,7 @@
 """Driving the packaged VSHP FMU through FMPy's low-level API.
 
 Names are the FMU's interface contract (docs/model.md §9); the state
-layout is that of src/plant/system.rs (docs/model.md, "State vector").
+layout is that of src/plant/system.rs (docs/model.md §7.1).
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ def test_rk4_fourth_order(fmu_path):
 @pytest.mark.parametrize("max_step", [
     0.005,
     pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=(
-        "known limitation (docs/model.md, 'Accuracy of the travelling wave'): the wave "
+        "known limitation (docs/model.md §15.1): the wave "
         "history's interpolation error is not under the step-size control, so with long "
         "steps it sets a floor (~3e-5 in h at max_step = 0.1) that the tolerance does not move"))),
 ])

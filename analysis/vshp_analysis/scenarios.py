@@ -1,5 +1,5 @@
 """Scenarios S1-S3 (step responses) and F1 (efficiency curves) of docs/model.md
-section 11 through the FMU's Co-Simulation interface, and the stall demo of
+§11 through the FMU's Co-Simulation interface, and the stall demo of
 claim 8."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 //! Penstock variants (docs/model.md §3): rigid column, exact travelling
-//! wave, and the lumped tanh approximation of the paper (Figure figpd).
+//! wave, and the lumped tanh approximation of the paper (docs/model.md §3.2).
 #![allow(non_snake_case)]
 
 use super::TANH_ORDER_MAX;

@@ -137,7 +137,7 @@ impl Simulator {
         self.x[..n].copy_from_slice(&x[..n]);
     }
 
-    /// Why the current state is outside the model's validity (section 8), if it is.
+    /// Why the current state is outside the model's validity (docs/model.md §8), if it is.
     pub fn invalidity(&self) -> Option<String> {
         let reason = self.ode.check(self.t, self.states())?;
         Some(describe(&reason, &self.ode.p, self.t))

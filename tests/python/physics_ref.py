@@ -2,7 +2,7 @@
 FMU (FMPy's low-level CS API) and reference models written from docs/model.md.
 
 Nothing here reads the Rust sources: the equations are those of docs/model.md
-sections 3-8, so a disagreement between the FMU and these references points
+§3-§8, so a disagreement between the FMU and these references points
 at one of the two, never at a shared mistake.
 """
 
@@ -138,8 +138,8 @@ def eta_R(p=DEFAULTS):
 
 
 def linearised_plant(p, P_g0, omega_ref0, P_g, omega_ref, t_eval):
-    """Linearised turbine (section 4) + internal shaft (section 5) + PID
-    governor with T_d = 0 (section 6), limits left out: the caller checks
+    """Linearised turbine (§4.4) + internal shaft (§5) + PID
+    governor with T_d = 0 (§6), limits left out: the caller checks
     that they are inactive on the returned trajectory.
 
     States (omega, x_i, g, x); equilibrium at (P_g0, omega_ref0): P_m = g = x

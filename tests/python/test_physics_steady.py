@@ -13,7 +13,7 @@ from physics_ref import DEFAULTS, OUTPUTS, PENSTOCKS, TURBINES, Plant, eta_R, ou
 def test_euler_rated_point(fmu_path, penstock):
     """Without waterway friction the rated point is h = 1, so P_g = 1 at
     omega = 1 needs kappa = 1 and gives q_t = h_t = P_m = 1, eta_h = eta_R
-    (section 4: m_s = xi/cos(alpha_1R) there). The equilibrium is solved to
+    (docs/model.md §4.1: m_s = xi/cos(alpha_1R) there). The equilibrium is solved to
     rounding, hence 1e-9."""
     params = dict(turbine_model=TURBINES["euler"], penstock_model=PENSTOCKS[penstock], f_p1=0.0, f_p2=0.0)
     with Plant(fmu_path, params, dict(P_g=1.0, omega_ref=1.0)) as p:

@@ -1,5 +1,5 @@
-//! Penstock variants (MODEL.md section 3): rigid column, exact travelling
-//! wave, and the lumped tanh approximation of the paper (Figure figpd).
+//! Penstock variants (docs/model.md §3): rigid column, exact travelling
+//! wave, and the lumped tanh approximation of the paper (docs/model.md §3.2).
 #![allow(non_snake_case)]
 
 use super::TANH_ORDER_MAX;
@@ -167,7 +167,7 @@ mod tests {
         (yr, yi)
     }
 
-    /// T_n(j*x) from the product formula of MODEL.md (purely imaginary).
+    /// T_n(j*x) from the product formula of docs/model.md §3 (purely imaginary).
     fn product_formula(n: usize, x: f64) -> f64 {
         let pi = std::f64::consts::PI;
         let num: f64 = (1..=n)

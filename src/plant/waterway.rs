@@ -1,4 +1,4 @@
-//! Reservoir, headrace tunnel and surge tank with throttle (MODEL.md section 3).
+//! Reservoir, headrace tunnel and surge tank with throttle (docs/model.md §3).
 //! States: tunnel flow q_hr and tank level x_st. Reservoir head h_0 (pu of H_R,
 //! docs/model.md §12a).
 #![allow(non_snake_case)]

@@ -1,4 +1,4 @@
-"""Integrator checks through the FMU (MODEL.md section 7): RK4's order, the
+"""Integrator checks through the FMU (docs/model.md §7): RK4's order, the
 adaptive tolerance, and independence of the communication step."""
 
 import time
@@ -33,7 +33,7 @@ def test_rk4_fourth_order(fmu_path):
 @pytest.mark.parametrize("max_step", [
     0.005,
     pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=(
-        "known limitation (docs/model.md, 'Accuracy of the travelling wave'): the wave "
+        "known limitation (docs/model.md §15.1): the wave "
         "history's interpolation error is not under the step-size control, so with long "
         "steps it sets a floor (~3e-5 in h at max_step = 0.1) that the tolerance does not move"))),
 ])
@@ -87,7 +87,7 @@ def s2_cpu_seconds(fmu_path, tolerance, budget):
 
 def test_sliding_on_vane_limit_stays_affordable(fmu_path):
     """S2 proper (P_g 0.9 -> 0.3): the vanes close and the PID output u sits
-    on g_min while the conditional anti-windup of MODEL.md section 6
+    on g_min while the conditional anti-windup of docs/model.md §6
     switches dx_i/dt between k_i*e and 0 (a sliding mode, t ~ 21-30 s). A
     5th-order adaptive method should pay ~100^(1/5) = 2.5x for 1e-10
     instead of 1e-8; 10x is allowed. (Measured: the cost grows ~10x per

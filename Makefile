@@ -64,3 +64,10 @@ valgrind: venv fmu
 .PHONY: paper
 paper: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
+
+# The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
+# whose pytest run covers the same FMU functions): the best-efficiency figure
+# and table over heads and powers, and the converter's frequency event.
+.PHONY: grid-unit-figures
+grid-unit-figures: venv fmu
+	$(PY) scripts/grid_unit_figures.py --fmu $(FMU) --figures docs/figures --out results/grid_unit

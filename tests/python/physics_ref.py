@@ -27,7 +27,7 @@ ADAPTIVE, RK4 = 1, 2
 OUTPUTS = [
     "omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
     "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h",
-    "eta_total",
+    "eta_total", "omega_best", "omega_set",
 ]
 
 

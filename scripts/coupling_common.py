@@ -45,7 +45,8 @@ def p_g(t):
 class Plant:
     """One VSHP instance through FMPy's low-level API."""
 
-    def __init__(self, fmu=FMU, name="vshp", start=None, unzipdir=None, tolerance=TOLERANCE):
+    def __init__(self, fmu=FMU, name="vshp", start=None, unzipdir=None, tolerance=TOLERANCE,
+                 slave=FMU2Slave, logging_on=False):
         self.md = read_model_description(str(fmu))
         self._tmp = None
         if unzipdir is None:
@@ -53,10 +54,10 @@ class Plant:
             unzipdir = extract(str(fmu), unzipdir=self._tmp)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
-        self.fmu.instantiate()
+        self.fmu = slave(guid=self.md.guid, unzipDirectory=unzipdir,
+                         modelIdentifier=self.md.coSimulation.modelIdentifier,
+                         instanceName=name)
+        self.fmu.instantiate(loggingOn=logging_on)
         self.fmu.setupExperiment(tolerance=tolerance, startTime=0.0)
         self.fmu.enterInitializationMode()
         for k, v in (start or {}).items():

@@ -70,6 +70,22 @@ def states(fmu):
             s.freeFMUstate(st)
             s.terminate()
             s.freeInstance()
+    # The best-efficiency reference mid-ramp at a lower head (docs/model.md §12).
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="seed")
+    s.instantiate()
+    s.setInteger([vr["speed_reference"]], [2])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([vr["P_g"], vr["h_0"]], [0.5, 0.8])
+    s.exitInitializationMode()
+    s.setReal([vr["P_g"]], [0.7])
+    s.doStep(0.0, 0.5)
+    st = s.getFMUstate()
+    write("deserialize_state", "best-efficiency-ramp", b"\x05" + s.serializeFMUstate(st))
+    s.freeFMUstate(st)
+    s.terminate()
+    s.freeInstance()
 
 
 def programs():

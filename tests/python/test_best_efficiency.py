@@ -16,6 +16,22 @@ from physics_ref import DEFAULTS, FMU_PATH, OUTPUTS, PENSTOCKS, TURBINES, Plant,
 
 P = DEFAULTS
 r, m = P["Q_Rt"] / P["Q_R"], P["H_R"] / P["H_Rt"]
+_UNPACKED = {}
+
+
+def in_initialisation(cls=FMU2SlaveLogged, name="t"):
+    """A logging VSHP instance (`cls`: slave or ME model) in Initialization
+    Mode, and the value references by name; one unpacked copy per session."""
+    if not _UNPACKED:
+        md = read_model_description(str(FMU_PATH))
+        _UNPACKED.update(md=md, dir=extract(str(FMU_PATH)),
+                         vr={v.name: v.valueReference for v in md.modelVariables})
+    s = cls(guid=_UNPACKED["md"].guid, unzipDirectory=_UNPACKED["dir"],
+            modelIdentifier="VSHP", instanceName=name)
+    s.instantiate(loggingOn=True)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    return s, _UNPACKED["vr"]
 F = P["f_p1"] + P["f_p2"]
 
 
@@ -90,14 +106,8 @@ def test_flat_200_s_at_head_0_8(turbine):
         assert d <= 1e-9 * (1 + abs(y0)), f"{k} drifted by {d:.3e}"
 
 
-def test_linearised_ignores_the_head_with_a_warning(tmp_path):
-    md = read_model_description(str(FMU_PATH))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    s = FMU2SlaveLogged(guid=md.guid, unzipDirectory=extract(str(FMU_PATH), str(tmp_path)),
-                        modelIdentifier="VSHP", instanceName="lin")
-    s.instantiate(loggingOn=True)
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
+def test_linearised_ignores_the_head_with_a_warning():
+    s, vr = in_initialisation()
     s.setInteger([vr["turbine_model"]], [TURBINES["linearised"]])
     s.setReal([vr["h_0"]], [0.8])
     s.exitInitializationMode()
@@ -136,14 +146,8 @@ def test_head_step_settles_at_the_new_equilibrium_independent_of_chopping():
 
 @pytest.mark.parametrize("name, value", [("h_0", 0.4), ("h_0", 1.6), ("h_0", float("nan")),
                                          ("omega_ref_rate", 0.0)])
-def test_out_of_range_values_are_refused(tmp_path, name, value):
-    md = read_model_description(str(FMU_PATH))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    s = FMU2SlaveLogged(guid=md.guid, unzipDirectory=extract(str(FMU_PATH), str(tmp_path)),
-                        modelIdentifier="VSHP", instanceName="bad")
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
+def test_out_of_range_values_are_refused(name, value):
+    s, vr = in_initialisation()
     s.exitInitializationMode()
     s.doStep(0.0, 0.01)
     before = s.getReal([vr["h_0"], vr["omega_ref_rate"], vr["q"]])
@@ -154,14 +158,8 @@ def test_out_of_range_values_are_refused(tmp_path, name, value):
     s.freeInstance()
 
 
-def test_empty_search_range_is_refused_at_initialisation(tmp_path):
-    md = read_model_description(str(FMU_PATH))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    s = FMU2SlaveLogged(guid=md.guid, unzipDirectory=extract(str(FMU_PATH), str(tmp_path)),
-                        modelIdentifier="VSHP", instanceName="bad")
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
+def test_empty_search_range_is_refused_at_initialisation():
+    s, vr = in_initialisation()
     s.setReal([vr["omega_best_min"], vr["omega_best_max"]], [1.1, 1.0])
     with pytest.raises(FMICallException):
         s.exitInitializationMode()
@@ -171,23 +169,11 @@ def test_empty_search_range_is_refused_at_initialisation(tmp_path):
 
 # --- The speed of best efficiency -------------------------------------------
 
-_UNPACKED = {}
-
-
 def fmu_eta_h(P_g, omega, h_0):
     """eta_h of the FMU's own equilibrium start at (P_g, omega_ref = omega);
     -inf where the FMU finds no equilibrium (P_g beyond reach at omega)."""
-    if not _UNPACKED:
-        md = read_model_description(str(FMU_PATH))
-        _UNPACKED.update(md=md, dir=extract(str(FMU_PATH)),
-                         vr={v.name: v.valueReference for v in md.modelVariables})
-    md, vr = _UNPACKED["md"], _UNPACKED["vr"]
-    s = FMU2SlaveLogged(guid=md.guid, unzipDirectory=_UNPACKED["dir"],
-                        modelIdentifier="VSHP", instanceName="eq")
-    s.instantiate()
+    s, vr = in_initialisation(name="eq")
     try:
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
         s.setInteger([vr["penstock_model"]], [PENSTOCKS["rigid"]])
         s.setReal([vr["h_0"], vr["P_g"], vr["omega_ref"]], [h_0, P_g, omega])
         s.exitInitializationMode()
@@ -263,14 +249,8 @@ def test_best_efficiency_state_restore_continues_bit_for_bit():
     assert np.array_equal(first, again)
 
 
-def test_model_exchange_refuses_the_best_efficiency_reference(tmp_path):
-    md = read_model_description(str(FMU_PATH))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    me = FMU2ModelLogged(guid=md.guid, unzipDirectory=extract(str(FMU_PATH), str(tmp_path)),
-                         modelIdentifier="VSHP", instanceName="me")
-    me.instantiate()
-    me.setupExperiment(startTime=0.0)
-    me.enterInitializationMode()
+def test_model_exchange_refuses_the_best_efficiency_reference():
+    me, vr = in_initialisation(FMU2ModelLogged)
     me.setInteger([vr["speed_reference"], vr["penstock_model"]], [2, PENSTOCKS["rigid"]])
     with pytest.raises(FMICallException):
         me.exitInitializationMode()

@@ -21,21 +21,6 @@ ERROR = 3
 class Converter(cc.Plant):
     """cc.Plant on Generator.fmu, keeping the log messages."""
 
-    def __init__(self, unzipdir, start, tolerance):
-        self.md = read_model_description(str(cc.GENERATOR))
-        self._tmp = None
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.fmu = FMU2SlaveLogged(guid=self.md.guid, unzipDirectory=unzipdir,
-                                   modelIdentifier="Generator", instanceName="converter")
-        self.fmu.instantiate(loggingOn=True)
-        self.fmu.setupExperiment(tolerance=tolerance, startTime=0.0)
-        self.fmu.enterInitializationMode()
-        for k, v in (start or {}).items():
-            self.set(k, v)
-        self.fmu.exitInitializationMode()
-        self.t = 0.0
-
     def close(self):
         # After a refusal the instance is in the Error state: fmi2Terminate is not allowed.
         self.fmu.freeInstance()
@@ -51,7 +36,8 @@ def converter(unzipped):
     made = []
 
     def make(start=None, tolerance=1e-10):
-        c = Converter(unzipped, start, tolerance)
+        c = Converter(cc.GENERATOR, "converter", start, unzipped, tolerance,
+                      slave=FMU2SlaveLogged, logging_on=True)
         made.append(c)
         return c
 
@@ -170,3 +156,34 @@ def test_state_restore_continues_bit_for_bit(converter):
     c.t = t0
     run(c, 0.3)
     assert c.get("P_g", "f_m", "P_inertia") == first
+
+
+def _settable():
+    md = read_model_description(str(cc.GENERATOR))
+    return [v for v in md.modelVariables
+            if v.causality == "input" or (v.causality == "parameter" and v.variability == "tunable")]
+
+
+def _bad_values(v):
+    bad = [("NaN", float("nan")), ("inf", float("inf")), ("-inf", float("-inf"))]
+    if v.min is not None:
+        bad.append(("below min", float(v.min) - 1e-3 * (1 + abs(float(v.min)))))
+    if v.max is not None:
+        bad.append(("above max", float(v.max) + 1e-3 * (1 + abs(float(v.max)))))
+    return bad
+
+
+MATRIX = [(v.name, label, x) for v in _settable() for label, x in _bad_values(v)]
+
+
+@pytest.mark.parametrize("name, label, value", MATRIX, ids=[f"{n}-{l}" for n, l, _ in MATRIX])
+def test_bad_input_matrix_between_steps(converter, name, label, value):
+    """Every input and tunable parameter, every kind of bad value: refused with
+    the name in the message, every output unchanged, no NaN anywhere after."""
+    c = converter({"P_ref": 0.6, "H_v": 2.0})
+    c.set("f_grid", 0.997)
+    run(c, 0.1)
+    outputs = [v.name for v in c.md.modelVariables if v.causality == "output"]
+    before = c.get(*outputs)
+    refused(c, lambda: c.set(name, value), name)
+    assert c.get(*outputs) == before

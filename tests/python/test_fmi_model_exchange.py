@@ -486,3 +486,21 @@ def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
     for k in COMPARED:
         err = np.max(np.abs(me[k] - cs[k]))
         assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"
+
+
+def test_head_change_in_event_mode_is_a_step_of_the_tunnel_drive(make_model, vr, states):
+    """h_0 1 -> 0.9 in Event Mode: the states stay, the tunnel's dq_hr/dt jumps
+    by exactly -0.1/T_w2 (docs/model.md §12a), nothing else moves at once."""
+    m = make_model()
+    m.start(values={vr["P_g"]: 0.6}, integers={vr["penstock_model"]: RIGID})
+    nx = len(states)
+    x0, dx0 = get_x(m, nx), get_dx(m, nx)
+    m.enterEventMode()
+    m.setReal([vr["h_0"]], [0.9])
+    assert m.newDiscreteStates()[:4] == (False, False, False, False)
+    m.enterContinuousTimeMode()
+    x1, dx1 = get_x(m, nx), get_dx(m, nx)
+    assert x1 == x0
+    k = states.index("q_hr")
+    assert dx1[k] - dx0[k] == pytest.approx(-0.1 / 4.34, rel=1e-12)
+    assert [d for i, d in enumerate(dx1) if i != k] == [d for i, d in enumerate(dx0) if i != k]

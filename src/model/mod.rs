@@ -484,8 +484,16 @@ impl FmuModel for Hydro {
         h: f64,
         _log: &mut dyn FnMut(&str),
     ) -> Result<StepStatus, String> {
-        if self.sim.is_none() {
+        let Some(sim) = self.sim.as_ref() else {
             return Err("the plant is not initialised".into());
+        };
+        // A restored state whose plant time differs from the host's would
+        // integrate backwards and break the wave history's time order.
+        if (sim.time() - t).abs() > 1e-9 * t.abs().max(1.0) {
+            return Err(format!(
+                "the step starts at t = {t} s but the plant is at t = {} s (inconsistent restored state)",
+                sim.time()
+            ));
         }
         self.push_inputs();
         let sim = self.sim.as_mut().expect("checked above");
@@ -688,6 +696,16 @@ impl FmuModel for Hydro {
                 return Err("serialized state holds non-finite or unordered plant values".into());
             }
             let vals = &h.values;
+            // The history ends where the plant is: it is appended at every step.
+            let newest = d.waves.last().map(|s| s.0);
+            let horizon = 2.0 * vals.v(Var::T_e);
+            if newest.is_some_and(|tn| tn > d.t + 1e-9 * d.t.abs().max(1.0) || d.t - tn > horizon) {
+                return Err(format!(
+                    "serialized plant time {} s does not fit its wave history (newest sample at {} s)",
+                    d.t,
+                    newest.unwrap_or(f64::NAN)
+                ));
+            }
             h.sim = Some(Simulator::resume(
                 vals.parameters(),
                 vals.structure(h.tolerance),
@@ -703,6 +721,24 @@ impl FmuModel for Hydro {
         }
         r.finish()?;
         h.push_inputs();
+        // Finite but absurd values (a flow of 1e190, a far input ramp) would
+        // put NaN into the outputs: not a state this plant can be in.
+        if let Some(sim) = &h.sim {
+            let o = sim.outputs();
+            let outputs_finite = VARIABLES
+                .iter()
+                .zip(variables::VARS)
+                .filter(|(d, v)| {
+                    d.causality == vardef::Causality::Output && !is_reference_output(**v)
+                })
+                .all(|(_, &v)| output_of(&o, v).is_finite());
+            if !outputs_finite || sim.derivatives().iter().any(|x| !x.is_finite()) {
+                return Err(
+                    "serialized state gives non-finite outputs or derivatives: not a state of this plant"
+                        .into(),
+                );
+            }
+        }
         Ok(h)
     }
 }

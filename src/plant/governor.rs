@@ -46,6 +46,13 @@ impl GovernorParams {
                 self.T_G, self.g_rate
             )));
         }
+        if self.T_d > 0.0 && self.T_d < T_D_MIN {
+            // (omega - x_d)/T_d would overflow for any speed difference.
+            return Err(InvalidParameter(format!(
+                "T_d = {} is invalid: valid range 0 (exact derivative) or [{T_D_MIN}, 100] s",
+                self.T_d
+            )));
+        }
         if self.k_p < 0.0 || self.k_i < 0.0 || self.k_d < 0.0 || self.T_d < 0.0 {
             return Err(InvalidParameter(format!(
                 "governor gains k_p = {}, k_i = {}, k_d = {} and T_d = {} must be non-negative: valid range [0, inf)",
@@ -55,6 +62,10 @@ impl GovernorParams {
         Ok(())
     }
 }
+
+/// Shortest derivative filter: far faster than any dynamics of the plant,
+/// and long enough that the filter's derivative stays finite.
+pub const T_D_MIN: f64 = 1e-6;
 
 /// What the governor computes at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,6 +133,17 @@ pub fn derivative_filter<R: Real>(T_d: f64, omega: R, x_d: R) -> R {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn filter_shorter_than_its_floor_is_refused() {
+        let p = |T_d| GovernorParams {
+            T_d,
+            ..GovernorParams::default()
+        };
+        assert!(p(0.0).validate().is_ok() && p(T_D_MIN).validate().is_ok());
+        let e = p(3.2e-319).validate().unwrap_err().0;
+        assert!(e.contains("T_d = ") && e.contains("valid range 0"), "{e}");
+    }
 
     #[test]
     fn proportional_and_integral_action_at_rest() {

@@ -696,8 +696,11 @@ impl FmuModel for Hydro {
                 return Err("serialized state holds non-finite or unordered plant values".into());
             }
             let vals = &h.values;
-            // The history ends where the plant is: it is appended at every step.
-            let newest = d.waves.last().map(|s| s.0);
+            // The travelling wave's history ends where the plant is: it is
+            // appended at every step (other penstocks keep only the start).
+            let s = vals.structure(h.tolerance);
+            let wave = s.penstock == PenstockModel::TravellingWave && uses_waterway(s.turbine);
+            let newest = d.waves.last().map(|s| s.0).filter(|_| wave);
             let horizon = 2.0 * vals.v(Var::T_e);
             if newest.is_some_and(|tn| tn > d.t + 1e-9 * d.t.abs().max(1.0) || d.t - tn > horizon) {
                 return Err(format!(

@@ -237,10 +237,13 @@ def test_power_step_ends_at_the_new_best_speed_through_the_rate_limit():
     assert arrived == pytest.approx(5.0 + gap / 0.01, abs=dt)
 
 
-def test_best_efficiency_state_restore_continues_bit_for_bit():
-    with Plant(FMU_PATH, dict(speed_reference=2, h_0=0.8), dict(P_g=0.5)) as p:
+@pytest.mark.parametrize("speed_reference", [1, 2])
+@pytest.mark.parametrize("penstock", list(PENSTOCKS))
+def test_state_restore_continues_bit_for_bit(speed_reference, penstock):
+    params = dict(speed_reference=speed_reference, h_0=0.8, penstock_model=PENSTOCKS[penstock])
+    with Plant(FMU_PATH, params, dict(P_g=0.5)) as p:
         p.set(dict(P_g=0.7))
-        p.run(["omega"], 1.0, 0.1)          # the reference is ramping now
+        p.run(["omega"], 1.0, 0.1)          # with speed_reference = 2 the reference ramps now
         state = p.slave.serializeFMUstate(p.slave.getFMUstate())
         _, first = p.run(["omega", "omega_set", "g"], 3.0, 0.1)
         p.slave.setFMUstate(p.slave.deSerializeFMUstate(state))

@@ -134,12 +134,12 @@ fn index(name: &str) -> usize {
         + 1
 }
 
+/// The 1-based indices of `names`, ascending (as the standard requires of
+/// `dependencies`).
 fn indices(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| index(n).to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    let mut i: Vec<usize> = names.iter().map(|n| index(n)).collect();
+    i.sort_unstable();
+    i.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
 }
 
 fn causality(v: &VarDef) -> &'static str {
@@ -455,9 +455,10 @@ fn documentation(guid: &str) -> String {
             "Co-Simulation and Model Exchange",
             format!(
                 "\n<p>Model Exchange (same model identifier) exposes {n} continuous states, \
-                 the states of the <code>der_*</code> variables, for the rigid and lumped tanh \
-                 penstocks; the travelling-wave penstock (a delay) is refused at \
-                 fmi2ExitInitializationMode. No event indicators; all nominals are 1.0.{}</p>",
+                 the states of the <code>der_*</code> variables, in ascending value-reference \
+                 order; the travelling-wave penstock (a delay) runs there as the lumped tanh of \
+                 the highest order (logged at fmi2ExitInitializationMode). No event indicators; \
+                 all nominals are 1.0.{}</p>",
                 if DIRECTIONAL_DERIVATIVES {
                     " fmi2GetDirectionalDerivative gives exact partial derivatives of \
                      derivatives and outputs with respect to states and inputs."

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{d89a5561-f268-6b69-17af-787d33f47c0c}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{86b9a121-510a-eeb9-4f92-946feeccc374}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -311,20 +311,20 @@
     <ScalarVariable name="der_omega" valueReference="86" description="Time derivative of omega" causality="local" initial="calculated">
       <Real derivative="46" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="der_x_i" valueReference="87" description="Time derivative of x_i" causality="local" initial="calculated">
-      <Real derivative="66" unit="1/s"/>
+    <ScalarVariable name="der_x_st" valueReference="87" description="Time derivative of x_st" causality="local" initial="calculated">
+      <Real derivative="56" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="der_g" valueReference="88" description="Time derivative of g" causality="local" initial="calculated">
-      <Real derivative="61" unit="1/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="der_x_d" valueReference="89" description="Time derivative of x_d" causality="local" initial="calculated">
-      <Real derivative="67" unit="1/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="der_q_hr" valueReference="90" description="Time derivative of q_hr" causality="local" initial="calculated">
+    <ScalarVariable name="der_q_hr" valueReference="88" description="Time derivative of q_hr" causality="local" initial="calculated">
       <Real derivative="57" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="der_x_st" valueReference="91" description="Time derivative of x_st" causality="local" initial="calculated">
-      <Real derivative="56" unit="1/s"/>
+    <ScalarVariable name="der_g" valueReference="89" description="Time derivative of g" causality="local" initial="calculated">
+      <Real derivative="61" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der_x_i" valueReference="90" description="Time derivative of x_i" causality="local" initial="calculated">
+      <Real derivative="66" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der_x_d" valueReference="91" description="Time derivative of x_d" causality="local" initial="calculated">
+      <Real derivative="67" unit="1/s"/>
     </ScalarVariable>
     <ScalarVariable name="der_x_flow" valueReference="92" description="Time derivative of x_flow" causality="local" initial="calculated">
       <Real derivative="68" unit="1/s"/>
@@ -436,8 +436,8 @@
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="40" dependencies="14 15"/>
-      <Unknown index="41" dependencies="25 26 24 12 13 9 10"/>
-      <Unknown index="42" dependencies="25 26 24"/>
+      <Unknown index="41" dependencies="9 10 12 13 24 25 26"/>
+      <Unknown index="42" dependencies="24 25 26"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>

@@ -121,14 +121,21 @@ fn s2_allocations(
         assert!(!c.is_null());
         assert_eq!(ex::fmi2SetupExperiment(c, 1, 1e-6, 0.0, 0, 0.0), 0);
         assert_eq!(ex::fmi2EnterInitializationMode(c), 0);
-        let vrs = [
-            Var::turbine_model as u32,
-            Var::penstock_model as u32,
-            Var::tanh_order as u32,
-            Var::solver as u32,
-        ];
-        let vals = [turbine, penstock, tanh_order, solver];
-        assert_eq!(ex::fmi2SetInteger(c, vrs.as_ptr(), 4, vals.as_ptr()), 0);
+        // The penstock and its order only where they are used (elsewhere
+        // they draw a warning at initialisation).
+        let mut settings = vec![(Var::turbine_model, turbine), (Var::solver, solver)];
+        if turbine <= 2 {
+            settings.push((Var::penstock_model, penstock));
+            if penstock == 3 {
+                settings.push((Var::tanh_order, tanh_order));
+            }
+        }
+        let vrs: Vec<u32> = settings.iter().map(|&(v, _)| v as u32).collect();
+        let vals: Vec<i32> = settings.iter().map(|&(_, x)| x).collect();
+        assert_eq!(
+            ex::fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()),
+            0
+        );
         // RK4 at 2 ms: at the default 5 ms the fastest lumped tanh mode of
         // order 8 lies outside its stability region and is refused.
         let max_step = if solver == 2 { 0.002 } else { 0.005 };

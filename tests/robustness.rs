@@ -28,6 +28,7 @@ use vshp::model::variables::{Var, VARIABLES};
 use vshp::Model;
 
 const OK: fmi2Status = 0;
+const WARNING: fmi2Status = 1;
 const DISCARD: fmi2Status = 2;
 const ERROR: fmi2Status = 3;
 const FATAL: fmi2Status = 4;
@@ -160,7 +161,14 @@ impl Fmu {
         for &(v, x) in values {
             assert_eq!(f.set(v as u32, x), OK, "{v:?} = {x}: {}", f.last_message());
         }
-        assert_eq!(f.exit(), OK, "init: {}", f.last_message());
+        // A penstock given to a turbine that has its own waterway (the
+        // loops over every turbine do that) is warned about, not refused.
+        let s = f.exit();
+        assert!(
+            s == OK || (s == WARNING && f.last_message().contains("has no effect")),
+            "init: status {s}: {}",
+            f.last_message()
+        );
         f
     }
 
@@ -1052,8 +1060,8 @@ fn wave_section(bytes: &[u8], first_values: &[f64]) -> (usize, usize) {
         .position(|w| w == pattern.as_slice())
         .expect("the model's values in the serialized state");
     let u64_at = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().unwrap()) as usize;
-    // values, tolerance, start time, flag, t, h_next
-    let mut i = model + 8 * (VARIABLES.len() + 2) + 8 * 3;
+    // values, tolerance, start time, interface flag, plant flag, t, h_next
+    let mut i = model + 8 * (VARIABLES.len() + 2) + 8 * 4;
     let n = u64_at(i);
     i += 8 + 8 * n;
     (i, bytes.len() - 8)

@@ -32,7 +32,7 @@ FMI2_LAST_SUCCESSFUL_TIME = 2
 FMI2_TERMINATED = 3
 
 # The core states of src/plant/system.rs, in order; lumped tanh states follow.
-CORE_STATES = ["omega", "x_i", "g", "x_d", "q_hr", "x_st", "flow"]
+CORE_STATES = ["omega", "x_st", "q_hr", "g", "x_i", "x_d", "flow"]
 FLOW_NAME = {"euler": "q_t", "ieee": "q", "hygov": "q", "linearised": "x_lin"}
 TANH_ORDER_MAX = 8
 

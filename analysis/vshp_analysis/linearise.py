@@ -191,8 +191,9 @@ def _prepare(params, operating_point):
         if s["turbine"] in ("euler", "ieee"):
             raise ValueError("the travelling-wave penstock has no finite state (a delay): "
                              "linearise with penstock_model = 3 (lumped_tanh) or 1 (rigid)")
-        # Hygov and Linearised ignore the penstock (docs/model.md D10); ME refuses
-        # travelling_wave for every model, so ask for the lumped one.
+        # Hygov and Linearised ignore the penstock (docs/model.md D10); ME would
+        # run travelling_wave as the lumped tanh of order 8 (D16), so ask for
+        # the lumped one of the given order.
         params["penstock_model"] = F.PENSTOCKS["lumped_tanh"]
     params.setdefault("penstock_model", F.PENSTOCKS["lumped_tanh"])
     return params, _operating_point(operating_point)

@@ -217,13 +217,16 @@ impl Plant {
             assert!(!c.is_null(), "fmi2Instantiate");
             assert_eq!((api.setup_experiment)(c, 1, 1e-6, 0.0, 1, 300.0), OK);
             assert_eq!((api.enter_initialization_mode)(c), OK);
-            let vrs = [
-                Var::turbine_model as u32,
-                Var::penstock_model as u32,
-                Var::tanh_order as u32,
-                Var::solver as u32,
-            ];
-            let vals = [cfg.turbine, cfg.penstock, cfg.tanh_order, cfg.solver];
+            // The penstock and its order only where used (else a warning).
+            let mut settings = vec![(Var::turbine_model, cfg.turbine), (Var::solver, cfg.solver)];
+            if cfg.turbine <= 2 {
+                settings.push((Var::penstock_model, cfg.penstock));
+                if cfg.penstock == 3 {
+                    settings.push((Var::tanh_order, cfg.tanh_order));
+                }
+            }
+            let vrs: Vec<u32> = settings.iter().map(|&(v, _)| v as u32).collect();
+            let vals: Vec<i32> = settings.iter().map(|&(_, x)| x).collect();
             assert_eq!(
                 (api.set_integer)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()),
                 OK

@@ -500,7 +500,7 @@ fuzz_target!(|data: &[u8]| {
                     // The happy path, so that sequences reach stepping.
                     call!("setup", fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0));
                     call!("enter", fmi2EnterInitializationMode(c));
-                    if call!("exit", fmi2ExitInitializationMode(c)) == OK {
+                    if call!("exit", fmi2ExitInitializationMode(c)) <= WARNING {
                         i.t = 0.0;
                     }
                 }

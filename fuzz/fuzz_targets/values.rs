@@ -57,7 +57,8 @@ fuzz_target!(|data: &[u8]| {
                 return;
             }
         }
-        if call!("exit", fmi2ExitInitializationMode(c)) != OK {
+        // fmi2Warning: a parameter set that the chosen models ignore.
+        if call!("exit", fmi2ExitInitializationMode(c)) > WARNING {
             fmi2FreeInstance(c);
             return;
         }

@@ -569,27 +569,38 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         let me = self.sim.interface == Interface::ModelExchange;
+        let logging = &self.logging;
         if me {
-            if let Err(message) = self.sim.model.check_model_exchange() {
+            let prepared = self
+                .sim
+                .model
+                .prepare_model_exchange(&mut |m| logging.log(Status::Ok, m));
+            if let Err(message) = prepared {
                 return self.fail(f, format_args!("Model Exchange refused: {message}"));
             }
         }
         let logging = &self.logging;
-        match self
+        if let Err(message) = self
             .sim
             .model
             .exit_initialization(&mut |m| logging.log(Status::Ok, m))
         {
-            Ok(()) if me => {
-                self.sim.state = State::EventMode;
-                self.remember_states();
-                Status::Ok
-            }
-            Ok(()) => {
-                self.sim.state = State::StepComplete;
-                Status::Ok
-            }
-            Err(message) => self.fail(f, message),
+            return self.fail(f, message);
+        }
+        if me {
+            self.sim.state = State::EventMode;
+            self.remember_states();
+        } else {
+            self.sim.state = State::StepComplete;
+        }
+        let warnings = self.sim.model.initialization_warnings();
+        for w in &warnings {
+            self.logging.log(Status::Warning, &format!("{f}: {w}"));
+        }
+        if warnings.is_empty() {
+            Status::Ok
+        } else {
+            Status::Warning
         }
     }
 

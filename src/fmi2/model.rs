@@ -50,6 +50,12 @@ pub trait FmuModel: Clone + Send + Sized {
     /// End of initialisation: validate everything and compute the start state.
     /// Informational messages go to `log`.
     fn exit_initialization(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String>;
+    /// After a successful `exit_initialization`: settings that are legal but
+    /// probably not what the user meant (fmi2ExitInitializationMode then
+    /// returns fmi2Warning with each one logged).
+    fn initialization_warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Advance from `t` by `h` (> 0). Informational messages go to `log`.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(&str)) -> Result<StepStatus, String>;
 
@@ -74,8 +80,9 @@ pub trait FmuModel: Clone + Send + Sized {
     const DIRECTIONAL_DERIVATIVES: bool = false;
 
     /// Model Exchange, at fmi2ExitInitializationMode before
-    /// `exit_initialization`: refuse settings that have no finite state.
-    fn check_model_exchange(&self) -> Result<(), String> {
+    /// `exit_initialization`: choose (and log) a finite-state form of settings
+    /// that have none, or refuse them.
+    fn prepare_model_exchange(&mut self, _log: &mut dyn FnMut(&str)) -> Result<(), String> {
         Err("Model Exchange is not supported".into())
     }
     /// Model Exchange: the host's time.

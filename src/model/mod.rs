@@ -56,7 +56,16 @@ pub struct Hydro {
     /// Outputs at the current time and inputs, until something changes.
     cache: Option<Outputs>,
     ramps: Ramps,
+    /// Model Exchange: the travelling wave runs as the lumped tanh of the
+    /// highest order (D16 in docs/model.md).
+    model_exchange: bool,
+    /// By value reference: set by the host since instantiation (for the
+    /// warnings about parameters the chosen models ignore).
+    set_by_host: [bool; N],
 }
+
+/// The finite-state stand-in for the travelling wave in Model Exchange.
+const ME_WAVE: PenstockModel = PenstockModel::LumpedTanh(crate::plant::TANH_ORDER_MAX);
 
 fn var(vr: u32) -> Var {
     // The layer only passes value references of the table.
@@ -224,12 +233,22 @@ impl Hydro {
         }
     }
 
+    /// The structure the plant runs with: in Model Exchange the travelling
+    /// wave (a delay, no finite state) becomes its lumped stand-in.
+    fn structure(&self) -> Structure {
+        let mut s = self.values.structure(self.tolerance);
+        if self.model_exchange && s.penstock == PenstockModel::TravellingWave {
+            s.penstock = ME_WAVE;
+        }
+        s
+    }
+
     /// The plant at the current values, started in equilibrium.
     fn start(&self) -> Result<Simulator, String> {
         let vals = &self.values;
         Simulator::new(
             vals.parameters(),
-            vals.structure(self.tolerance),
+            self.structure(),
             vals.inputs(),
             self.start_time,
         )
@@ -303,6 +322,8 @@ impl FmuModel for Hydro {
             sim: None,
             cache: None,
             ramps: Ramps::default(),
+            model_exchange: false,
+            set_by_host: [false; N],
         }
     }
 
@@ -333,7 +354,9 @@ impl FmuModel for Hydro {
             ramps.rate[i] = 0.0;
             ramps.anchor[i] = self.now();
         }
-        self.apply(next, ramps, phase)
+        self.apply(next, ramps, phase)?;
+        self.set_by_host[v as usize] = true;
+        Ok(())
     }
 
     fn set_input_derivative(&mut self, vr: u32, rate: f64, phase: Phase) -> Result<(), String> {
@@ -404,6 +427,26 @@ impl FmuModel for Hydro {
         Ok(())
     }
 
+    fn initialization_warnings(&self) -> Vec<String> {
+        let s = self.values.structure(self.tolerance);
+        s.unused_parameters()
+            .into_iter()
+            .filter_map(|(name, why)| {
+                let vr = VARIABLES.iter().position(|d| d.name == name)?;
+                self.set_by_host[vr].then(|| {
+                    format!(
+                        "{name} = {} was set but has no effect with turbine_model = {}, \
+                         penstock_model = {}, shaft_model = {}: {why}",
+                        self.values.0[vr],
+                        self.v(Var::turbine_model),
+                        self.v(Var::penstock_model),
+                        self.v(Var::shaft_model)
+                    )
+                })
+            })
+            .collect()
+    }
+
     fn do_step(
         &mut self,
         t: f64,
@@ -425,12 +468,20 @@ impl FmuModel for Hydro {
         }
     }
 
-    fn check_model_exchange(&self) -> Result<(), String> {
+    fn prepare_model_exchange(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
+        self.model_exchange = true;
         let s = self.values.structure(self.tolerance);
         if s.penstock == PenstockModel::TravellingWave && uses_waterway(s.turbine) {
-            return Err("Model Exchange needs a finite state vector: penstock_model = 2 \
-                        (travelling_wave) is a delay; set penstock_model = 1 (rigid) or 3 (lumped_tanh)"
-                .into());
+            let PenstockModel::LumpedTanh(n) = ME_WAVE else {
+                unreachable!("the stand-in is a lumped tanh")
+            };
+            log(&format!(
+                "Model Exchange: the travelling-wave penstock (penstock_model = 2, a delay without \
+                 a finite state) runs as the lumped tanh of order {n} ({} states, within 1 % of \
+                 tanh(s*T_e) up to {:.2} Hz); Co-Simulation integrates the travelling wave itself",
+                2 * n + 2,
+                0.5 / self.v(Var::T_e)
+            ));
         }
         Ok(())
     }
@@ -533,6 +584,7 @@ impl FmuModel for Hydro {
         }
         w.f64(self.tolerance);
         w.f64(self.start_time);
+        w.u64(u64::from(self.model_exchange));
         match &self.sim {
             None => w.u64(0),
             Some(sim) => {
@@ -571,6 +623,15 @@ impl FmuModel for Hydro {
         }
         h.tolerance = r.f64()?;
         h.start_time = r.f64()?;
+        h.model_exchange = match r.u64()? {
+            0 => false,
+            1 => true,
+            k => {
+                return Err(format!(
+                    "serialized state holds interface flag {k}, not 0 or 1"
+                ))
+            }
+        };
         if r.u64()? == 1 {
             let t = r.f64()?;
             let h_next = r.f64()?;
@@ -602,7 +663,7 @@ impl FmuModel for Hydro {
             let vals = &h.values;
             h.sim = Some(Simulator::resume(
                 vals.parameters(),
-                vals.structure(h.tolerance),
+                h.structure(),
                 vals.inputs(),
                 &d,
             )?);
@@ -616,5 +677,36 @@ impl FmuModel for Hydro {
         r.finish()?;
         h.push_inputs();
         Ok(h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plant names the parameters it ignores; each must be a parameter
+    /// of the table, or its warning would silently never be given.
+    #[test]
+    fn unused_parameters_are_parameters_of_the_table() {
+        let mut names = 0;
+        for turbine in 1..=4 {
+            for penstock in 1..=3 {
+                for shaft in 1..=2 {
+                    let mut h = Hydro::new();
+                    h.values.0[Var::turbine_model as usize] = f64::from(turbine);
+                    h.values.0[Var::penstock_model as usize] = f64::from(penstock);
+                    h.values.0[Var::shaft_model as usize] = f64::from(shaft);
+                    for (name, _) in h.values.structure(1e-6).unused_parameters() {
+                        let d = VARIABLES.iter().find(|d| d.name == name);
+                        assert!(
+                            d.is_some_and(|d| d.causality == vardef::Causality::Parameter),
+                            "{name} is not a parameter of the table"
+                        );
+                        names += 1;
+                    }
+                }
+            }
+        }
+        assert!(names > 0);
     }
 }

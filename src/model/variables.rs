@@ -296,13 +296,14 @@ variables! {
     x_pd_16 => state("Lumped tanh penstock state 16");
     x_pd_17 => state("Lumped tanh penstock state 17");
     x_pd_18 => state("Lumped tanh penstock state 18");
-    // Derivatives of the continuous states, in the plant's state order (Model Exchange).
+    // Derivatives of the continuous states, in the plant's state order, which is
+    // that of the states' value references (Model Exchange).
     der_omega => derivative("omega", "Time derivative of omega");
-    der_x_i => derivative("x_i", "Time derivative of x_i");
-    der_g => derivative("g", "Time derivative of g");
-    der_x_d => derivative("x_d", "Time derivative of x_d");
-    der_q_hr => derivative("q_hr", "Time derivative of q_hr");
     der_x_st => derivative("x_st", "Time derivative of x_st");
+    der_q_hr => derivative("q_hr", "Time derivative of q_hr");
+    der_g => derivative("g", "Time derivative of g");
+    der_x_i => derivative("x_i", "Time derivative of x_i");
+    der_x_d => derivative("x_d", "Time derivative of x_d");
     der_x_flow => derivative("x_flow", "Time derivative of x_flow");
     der_x_pd_1 => derivative("x_pd_1", "Time derivative of x_pd_1");
     der_x_pd_2 => derivative("x_pd_2", "Time derivative of x_pd_2");

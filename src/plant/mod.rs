@@ -161,6 +161,50 @@ impl Default for Structure {
     }
 }
 
+impl Structure {
+    /// Parameters (by name) that the equations of this structure never read,
+    /// each with the reason: a user who set one is told it has no effect.
+    pub fn unused_parameters(&self) -> Vec<(&'static str, &'static str)> {
+        let mut unused = Vec::new();
+        let mut add = |names: &[&'static str], why: &'static str| {
+            unused.extend(names.iter().map(|&n| (n, why)));
+        };
+        let waterway = system::uses_waterway(self.turbine);
+        if !waterway {
+            add(
+                &["penstock_model", "tanh_order", "T_e", "f_p0", "f_p1", "f_p2", "C_s", "T_w2"],
+                "the Hygov and Linearised turbines carry their own waterway (a rigid column of T_w)",
+            );
+        } else {
+            if !matches!(self.penstock, PenstockModel::LumpedTanh(_)) {
+                add(
+                    &["tanh_order"],
+                    "only the lumped tanh penstock has an order",
+                );
+            }
+            if self.penstock == PenstockModel::Rigid {
+                add(&["T_e"], "the rigid penstock has no wave travel time");
+            }
+        }
+        if self.turbine != TurbineModel::Euler {
+            add(&["sigma", "T_wt"], "only the Euler turbine uses it");
+        }
+        if matches!(self.turbine, TurbineModel::Euler | TurbineModel::Linearised) {
+            add(
+                &["A_t", "q_nl", "D_t"],
+                "only the IEEE and Hygov turbines use it",
+            );
+        }
+        if self.shaft == ShaftModel::External {
+            add(
+                &["T_a"],
+                "the shaft is external: its inertia belongs to the generator model",
+            );
+        }
+        unused
+    }
+}
+
 /// The plant's inputs (MODEL.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs<R = f64> {

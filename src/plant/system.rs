@@ -14,12 +14,14 @@ use std::collections::VecDeque;
 
 /// State layout. Every configuration has the same first `CORE` states (those
 /// a model does not use are held constant); the lumped tanh states follow.
+/// The order is that of the states' value references in the FMU (outputs
+/// omega, x_st, q_hr, g, then the locals), which some hosts assume.
 pub const OMEGA: usize = 0;
-pub const X_I: usize = 1;
-pub const G: usize = 2;
-pub const X_D: usize = 3;
-pub const Q_HR: usize = 4;
-pub const X_ST: usize = 5;
+pub const X_ST: usize = 1;
+pub const Q_HR: usize = 2;
+pub const G: usize = 3;
+pub const X_I: usize = 4;
+pub const X_D: usize = 5;
 /// q_t (Euler), q (IEEE with rigid penstock, Hygov) or x (Linearised).
 pub const FLOW: usize = 6;
 pub const PD: usize = 7;

@@ -90,7 +90,7 @@ def test_every_derivative_is_declared(model_description, states):
     for d in derivatives:
         assert d.name == f"der_{d.derivative.name}"
         assert d.causality == "local" and d.initial == "calculated"
-    assert states[:3] == ["omega", "x_i", "g"]
+    assert states[:4] == ["omega", "x_st", "q_hr", "g"]
     initial = {u.variable.name for u in model_description.initialUnknowns}
     assert set(states) <= initial and {d.name for d in derivatives} <= initial
 
@@ -364,23 +364,73 @@ def test_set_time_not_finite(running):
 
 
 # ---------------------------------------------------------------------------
-# Travelling wave: no finite state
+# Travelling wave: the lumped tanh of the highest order stands in for it
 
 
-def test_travelling_wave_is_refused_at_initialisation(make_model, vr):
-    m = make_model()
+def test_travelling_wave_runs_as_the_highest_lumped_tanh(make_model, vr, nx):
+    """The default penstock is accepted; all 18 tanh states of order 8 are used."""
+    m = make_model(loggingOn=True)
     m.setupExperiment(startTime=0.0)
     m.enterInitializationMode()
     assert m.getInteger([vr["penstock_model"]]) == [TRAVELLING_WAVE]  # the default
-    message = refused(m, m.exitInitializationMode, "fmi2ExitInitializationMode", "travelling_wave")
-    assert "Model Exchange" in message
-    assert "penstock_model = 1" in message and "3" in message
+    m.setReal([vr["P_g"]], [0.9])
+    m.exitInitializationMode()
+    logged = " ".join(text for _, _, text in m.messages)
+    assert "travelling-wave penstock" in logged and "lumped tanh of order 8" in logged
+    while m.newDiscreteStates()[0]:
+        pass
+    m.enterContinuousTimeMode()
+    x = get_x(m, nx)
+    assert x[7] != 0.0, "first tanh section loaded by the steady flow"
+    # At rest: every derivative vanishes (the stand-in starts in equilibrium).
+    assert max(abs(d) for d in get_dx(m, nx)) < 1e-12
 
 
 def test_travelling_wave_is_fine_in_co_simulation(make_slave):
     s = make_slave()
     s.start()
     s.doStep(0.0, 0.01)
+
+
+def s1_input(stop):
+    """S1: P_g 0.5 -> 0.9 at 5 s."""
+    rows = [(0.0, 0.5), (5.0, 0.5), (5.0, 0.9), (stop, 0.9)]
+    return np.array([(t, p, 1.0, 1.0) for t, p in rows],
+                    dtype=[("time", float), ("P_g", float), ("omega_ref", float),
+                           ("omega_shaft", float)])
+
+
+def test_model_exchange_with_no_start_values_runs_300_s(fmu_path):
+    """What the FMU Compliance Checker and the cross-check rules do: ME with
+    every default (no start values), FMPy's CVode, the default experiment."""
+    r = simulate_fmu(fmu_path, fmi_type="ModelExchange", output=["omega", "g", "h"])
+    assert r["time"][-1] == pytest.approx(300.0)
+    assert finite_columns(r, ["omega", "g", "h"])
+    # P_g holds its start value: the equilibrium holds for the whole run.
+    assert np.max(np.abs(r["omega"] - 1.0)) < 1e-9
+
+
+@pytest.mark.parametrize("turbine", TURBINES)
+def test_model_exchange_default_penstock_follows_the_travelling_wave(fmu_path, turbine):
+    """S1 with the default penstock, ME (lumped tanh of order 8) against CS
+    (the travelling wave itself). Measured: 3e-4 pu in omega, 2e-3 in P_m,
+    4e-3 in h (the wave's steep fronts after the step, beyond the stand-in's
+    4 Hz band), a model difference; the bounds leave a factor of ~2.5."""
+    stop = 300.0
+    common = dict(stop_time=stop, output_interval=0.01, input=s1_input(stop),
+                  start_values={"turbine_model": TURBINES[turbine]}, relative_tolerance=1e-8,
+                  output=["omega", "P_m", "g", "h"])
+    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", **common)
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
+    me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
+    assert len(me) == len(cs)
+    for k, bound in [("omega", 1e-3), ("P_m", 5e-3), ("g", 1e-3), ("h", 1e-2)]:
+        err = np.max(np.abs(me[k] - cs[k]))
+        assert err < bound, f"{k}: max |ME - CS| = {err:.3g}"
+
+
+def finite_columns(r, names):
+    return all(np.all(np.isfinite(r[n])) for n in names)
 
 
 # ---------------------------------------------------------------------------

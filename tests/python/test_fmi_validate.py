@@ -39,3 +39,40 @@ def test_model_structure_lists_the_outputs(model_description):
     knowns |= {v.derivative.name for v in model_description.modelVariables if v.derivative}
     for u in model_description.outputs:
         assert {d.name for d in u.dependencies} == knowns
+
+
+def _model_structure(fmu_path):
+    """The raw XML (FMPy's parser hides the order of `dependencies`)."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    root = ET.fromstring(zipfile.ZipFile(fmu_path).read("modelDescription.xml"))
+    variables = root.find("ModelVariables").findall("ScalarVariable")
+    return variables, root.find("ModelStructure")
+
+
+def test_states_are_in_ascending_value_reference_order(fmu_path):
+    """Hosts built on FMI++ (mosaik-fmi, ...) sort the states by value
+    reference; the standard's order (that of <Derivatives>) must agree, and so
+    must the derivatives' own value references."""
+    variables, structure = _model_structure(fmu_path)
+    derivatives = [variables[int(u.get("index")) - 1]
+                   for u in structure.find("Derivatives").findall("Unknown")]
+    assert len(derivatives) == 25
+    state_vrs = [int(variables[int(d.find("Real").get("derivative")) - 1].get("valueReference"))
+                 for d in derivatives]
+    der_vrs = [int(d.get("valueReference")) for d in derivatives]
+    assert state_vrs == sorted(state_vrs) and len(set(state_vrs)) == len(state_vrs)
+    assert der_vrs == sorted(der_vrs)
+
+
+def test_every_dependency_list_is_sorted(fmu_path):
+    """FMI 2.0 section 2.2.8: dependencies are listed in ascending order."""
+    _, structure = _model_structure(fmu_path)
+    lists = [u for u in structure.iter("Unknown") if u.get("dependencies")]
+    assert any(u.get("index") for u in lists)
+    for u in lists:
+        deps = [int(i) for i in u.get("dependencies").split()]
+        assert deps == sorted(deps) and len(set(deps)) == len(deps), u.attrib
+    initial = structure.find("InitialUnknowns").findall("Unknown")
+    assert [int(u.get("index")) for u in initial] == sorted(int(u.get("index")) for u in initial)

@@ -536,3 +536,25 @@ def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
     for k in COMPARED:
         err = np.max(np.abs(me[k] - cs[k]))
         assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"
+
+
+def test_fixed_step_host_converges_to_co_simulation(fmu_path):
+    """FMPy's forward Euler (a fixed-step ME host) on S1 with the rigid
+    penstock: its error against the FMU's own adaptive CS run falls like the
+    step (first order), 2e-4 pu in omega at 10 ms and 2e-5 at 1 ms measured.
+    (An elastic penstock's lightly damped water-hammer modes grow under
+    forward Euler at any practical step: docs/model.md, D16.)"""
+    stop = 60.0
+    common = dict(stop_time=stop, input=s1_input(stop), start_values={"penstock_model": RIGID},
+                  output=["omega", "P_m", "g", "h"])
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", output_interval=0.01,
+                      relative_tolerance=1e-10, **common)
+    errors = []
+    for dt in (0.01, 0.001):
+        me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="Euler", step_size=dt,
+                          output_interval=dt, **common)
+        me = me[np.r_[np.diff(me["time"]) > 1e-9, True]][::round(0.01 / dt)]
+        assert len(me) == len(cs) and me["time"][-1] == pytest.approx(stop)
+        errors.append(max(np.max(np.abs(me[k] - cs[k])) for k in ["omega", "P_m", "g", "h"]))
+    assert errors[0] < 2e-3 and errors[1] < 2e-4, errors
+    assert 5 < errors[0] / errors[1] < 20, f"not first order: {errors}"

@@ -470,12 +470,6 @@ impl FmuModel for Hydro {
         if s.shaft == ShaftModel::External && sim.ode.p.governor.T_d == 0.0 {
             log("external shaft with T_d = 0: the governor's derivative term is off (set T_d > 0 to filter the measured speed)");
         }
-        if s.turbine == TurbineModel::Linearised && sim.ode.p.h_0 != 1.0 {
-            log(&format!(
-                "warning: the Linearised turbine has no head and ignores h_0 = {}",
-                sim.ode.p.h_0
-            ));
-        }
         if s.speed_reference == SpeedReference::BestEfficiency {
             let why = match s.turbine {
                 TurbineModel::Euler => "the steady state's highest eta_h",

@@ -233,6 +233,15 @@ impl Structure {
                 "the shaft is external: its inertia belongs to the generator model",
             );
         }
+        if self.turbine == TurbineModel::Linearised {
+            add(&["h_0"], "the Linearised turbine has no head");
+        }
+        if self.speed_reference == SpeedReference::Input {
+            add(
+                &["omega_ref_rate"],
+                "only the best-efficiency reference (speed_reference = 2) is rate limited",
+            );
+        }
         unused
     }
 }

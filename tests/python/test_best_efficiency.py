@@ -111,7 +111,8 @@ def test_linearised_ignores_the_head_with_a_warning():
     s.setInteger([vr["turbine_model"]], [TURBINES["linearised"]])
     s.setReal([vr["h_0"]], [0.8])
     s.exitInitializationMode()
-    assert any("ignores h_0 = 0.8" in m for _, _, m in s.messages)
+    assert any(status == 1 and "h_0 = 0.8 was set but has no effect" in m
+               for status, _, m in s.messages)
     names = ["g", "P_m", "eta_total", "h_j"]
     got = s.getReal([vr[n] for n in names])
     s.terminate()

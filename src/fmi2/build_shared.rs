@@ -1,5 +1,5 @@
-//! Items that both the runtime and `build.rs` need (build.rs includes this
-//! file by path), so it must not depend on anything else.
+//! Items that both the runtime and the build scripts need (`fmu-pack`
+//! includes this file by path), so it must not depend on anything else.
 
 /// The log categories declared in modelDescription.xml, with their
 /// descriptions. Messages with status Warning or worse are always reported;

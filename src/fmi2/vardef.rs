@@ -1,7 +1,8 @@
 //! Plain data describing one FMI 2.0 scalar variable.
 //!
-//! Shared by the runtime and by `build.rs` (which includes this file by path
-//! to write modelDescription.xml), so it must not depend on anything else.
+//! Shared by the runtime and by the build scripts' `fmu-pack` crate (which
+//! includes this file by path to write modelDescription.xml), so it must not
+//! depend on anything else.
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -52,6 +53,14 @@ pub struct VarDef {
     /// For a state derivative of Model Exchange: the name of its state. The
     /// continuous state vector is the states of these, in table order.
     pub derivative_of: Option<&'static str>,
+}
+
+impl VarDef {
+    /// The row with its name and value reference, for tables written as
+    /// `name => kind(...)` (the name comes last, from a macro).
+    pub const fn named(self, name: &'static str, vr: u32) -> VarDef {
+        VarDef { name, vr, ..self }
+    }
 }
 
 /// A unit of the UnitDefinitions, with SI exponents and an optional display unit.

@@ -175,12 +175,6 @@ const fn state(d: &'static str) -> VarDef {
     }
 }
 
-impl VarDef {
-    const fn named(self, name: &'static str, vr: u32) -> VarDef {
-        VarDef { name, vr, ..self }
-    }
-}
-
 macro_rules! variables {
     ($($name:ident => $def:expr;)*) => {
         /// Value references, in table order.

@@ -1,0 +1,94 @@
+//! The build-script side of both FMUs (VSHP.fmu and Generator.fmu), used by
+//! their `build.rs` as a build-dependency: each FMU contributes only its
+//! interface table and metadata ([`Fmu`]), this crate writes
+//! modelDescription.xml, the documentation page and the .fmu archive, and runs
+//! the nested cargo build of the FMU binary for the target being built.
+//!
+//! Packaging needs the cdylib, which cargo builds only after the build script:
+//! so the script runs a nested `cargo rustc --crate-type cdylib` into its own
+//! target directory (the outer one is locked by the running cargo) and zips
+//! the result. The nested build runs the build scripts again with
+//! `FMU_NESTED_BUILD` set, which then only write the XML and the GUID;
+//! identical sources give the identical GUID.
+
+mod archive;
+mod cargo;
+mod page;
+mod xml;
+
+#[path = "../../src/fmi2/vardef.rs"]
+pub mod vardef;
+
+#[path = "../../src/fmi2/build_shared.rs"]
+mod shared;
+
+pub use archive::merge;
+pub use cargo::Binary;
+pub use page::Page;
+
+use std::env;
+use std::fs;
+use std::path::PathBuf;
+
+use vardef::{UnitDef, VarDef};
+
+/// Set in the nested build's environment: its build scripts skip packaging.
+const NESTED: &str = "FMU_NESTED_BUILD";
+
+/// What one FMU contributes: its interface table and metadata.
+pub struct Fmu<'a> {
+    pub model_identifier: &'a str,
+    pub description: &'a str,
+    /// `generationTool`, e.g. "vshp 0.1.0 build.rs".
+    pub generation_tool: &'a str,
+    pub units: &'a [UnitDef],
+    pub variables: &'a [VarDef],
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    /// The model's `FmuModel::DIRECTIONAL_DERIVATIVES` (a test of each FMU
+    /// checks that the two agree).
+    pub directional_derivatives: bool,
+    /// Attributes of `<DefaultExperiment>`, in order.
+    pub default_experiment: &'a [(&'a str, &'a str)],
+    /// Inputs every output may depend on directly (with Model Exchange also
+    /// every state); `None` omits `dependencies`, which means "all knowns".
+    pub output_dependencies: Option<&'a [&'a str]>,
+    /// The parameters each calculated parameter is computed from.
+    pub calculated_dependencies: &'a [(&'a str, &'a [&'a str])],
+}
+
+impl Fmu<'_> {
+    /// Model Exchange is offered when the table declares state derivatives.
+    pub fn model_exchange(&self) -> bool {
+        self.variables.iter().any(|v| v.derivative_of.is_some())
+    }
+
+    /// Prefix of the environment variables the build script gives the crate:
+    /// `<PREFIX>_GUID`, `<PREFIX>_MODEL_DESCRIPTION`, `<PREFIX>_FMU_PATH`.
+    pub(crate) fn env_prefix(&self) -> String {
+        self.model_identifier.to_uppercase()
+    }
+}
+
+/// The whole build script of an FMU: writes modelDescription.xml into OUT_DIR,
+/// gives the crate `<ID>_GUID` and `<ID>_MODEL_DESCRIPTION`, and, when
+/// `binary` is given and this is not the nested build, builds the binary for
+/// the current target and packages the FMU (`<ID>_FMU_PATH`).
+pub fn build_script(fmu: &Fmu, page: &Page, binary: Option<&Binary>) {
+    println!("cargo:rerun-if-env-changed={NESTED}");
+    let out_dir = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let prefix = fmu.env_prefix();
+    let (xml, guid) = xml::model_description(fmu);
+    let xml_path = out_dir.join("modelDescription.xml");
+    fs::write(&xml_path, &xml).expect("write modelDescription.xml");
+    println!("cargo:rustc-env={prefix}_GUID={guid}");
+    println!(
+        "cargo:rustc-env={prefix}_MODEL_DESCRIPTION={}",
+        xml_path.display()
+    );
+    if let Some(binary) = binary.filter(|_| env::var_os(NESTED).is_none()) {
+        let html = page::documentation(fmu, page, &guid);
+        let fmu_path = cargo::package(fmu, binary, &out_dir, &xml, &html);
+        println!("cargo:rustc-env={prefix}_FMU_PATH={}", fmu_path.display());
+    }
+}

@@ -3,7 +3,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMU := target/fmu/VSHP.fmu
 
-.PHONY: run test venv fmu model-description
+.PHONY: run test venv fmu model-description setup dist test-platforms
 
 # The venv is rebuilt when the pinned requirements change.
 $(VENV)/.installed: requirements-test.txt
@@ -20,17 +20,33 @@ fmu:
 run: venv fmu
 	$(PY) scripts/run_scenario.py --fmu $(FMU) --out results
 
-test: venv
+# System packages and rustup targets (scripts/setup.sh: installs what is
+# missing when run as root on Debian, else names it and stops).
+setup:
+	scripts/setup.sh
+
+test: venv setup
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
 	cargo build --release
 	cargo test --release
 	$(PY) -m pytest tests/python -q
+	$(MAKE) test-platforms
 	$(MAKE) robustness
+
+# target/dist/VSHP.fmu and Generator.fmu with the binaries of every platform
+# (README.md, Platforms); `cargo build --release` stays native-only.
+dist: venv setup
+	scripts/dist.sh
+
+# Each dist binary run by the C host natively, under Wine and under qemu.
+test-platforms: dist
+	$(PY) -m pytest tests/platforms -q
 
 # Refresh the committed copy of the generated modelDescription.xml.
 model-description: fmu
 	python3 -c "import zipfile; open('modelDescription/modelDescription.xml', 'wb').write(zipfile.ZipFile('$(FMU)').read('modelDescription.xml'))"
+	python3 -c "import zipfile; open('modelDescription/Generator.xml', 'wb').write(zipfile.ZipFile('target/fmu/Generator.fmu').read('modelDescription.xml'))"
 
 # Benchmarks (issue 6; not part of `make test`): criterion micro-benchmarks,
 # the Rust FMI host, scipy and FMPy side by side; report in target/bench/report.md.

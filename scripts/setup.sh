@@ -17,6 +17,7 @@ need=(
     "qemu-aarch64:qemu-user"            # runs the aarch64 binaries
     "/usr/lib/wine/wine64:wine64"       # runs the win64 binaries
     "objdump:binutils"                  # glibc symbol and DLL import checks
+    "llvm-nm:llvm"                      # export tables of the macOS binaries
     "unzip:unzip"
 )
 
@@ -50,6 +51,8 @@ fi
 
 # Rust's standard library for the cross targets (rust-toolchain.toml names
 # them too; this covers a toolchain not managed by that file).
+command -v rustup >/dev/null ||
+    { echo "setup: rustup is missing: the cross targets need a rustup toolchain" >&2; exit 1; }
 targets=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu x86_64-apple-darwin aarch64-apple-darwin)
 installed=$(rustup target list --installed)
 for t in "${targets[@]}"; do

@@ -84,3 +84,49 @@ pub fn merge(inputs: &[&Path], output: &Path) -> Result<(), String> {
     write_archive(output, &list);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fmu(dir: &Path, name: &str, xml: &str, binary: &str) -> std::path::PathBuf {
+        let path = dir.join(name);
+        write_archive(
+            &path,
+            &[
+                ("modelDescription.xml".into(), xml.as_bytes().to_vec()),
+                (binary.into(), b"\x7fELF".to_vec()),
+            ],
+        );
+        path
+    }
+
+    #[test]
+    fn merge_joins_platforms_and_refuses_another_model_or_a_second_copy() {
+        let dir = std::env::temp_dir().join(format!("fmu-pack-merge-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let linux = fmu(&dir, "a.fmu", "<a/>", "binaries/linux64/M.so");
+        let win = fmu(&dir, "b.fmu", "<a/>", "binaries/win64/M.dll");
+        let other = fmu(&dir, "c.fmu", "<b/>", "binaries/win64/M.dll");
+        let out = dir.join("out.fmu");
+
+        merge(&[&linux, &win], &out).unwrap();
+        let files = entries(&out).unwrap();
+        let names: Vec<&str> = files.keys().map(String::as_str).collect();
+        assert_eq!(
+            names,
+            [
+                "binaries/linux64/M.so",
+                "binaries/win64/M.dll",
+                "modelDescription.xml"
+            ]
+        );
+        assert!(merge(&[&linux, &other], &out)
+            .unwrap_err()
+            .contains("differ outside binaries/"));
+        assert!(merge(&[&win, &win], &out)
+            .unwrap_err()
+            .contains("more than one input"));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

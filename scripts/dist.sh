@@ -21,8 +21,14 @@ PLATFORMS=(
     "zigbuild aarch64-apple-darwin"
 )
 
+# Rust's own minimum macOS versions (zig would default to its SDK's, 13.0).
+export MACOSX_DEPLOYMENT_TARGET
 for p in "${PLATFORMS[@]}"; do
     read -r sub target <<<"$p"
+    case $target in
+    x86_64-apple-darwin) MACOSX_DEPLOYMENT_TARGET=10.12 ;;
+    aarch64-apple-darwin) MACOSX_DEPLOYMENT_TARGET=11.0 ;;
+    esac
     command -v "cargo-$sub" >/dev/null || [ "$sub" = build ] ||
         { echo "dist: cargo-$sub missing: run make venv" >&2; exit 1; }
     echo "dist: $target"

@@ -130,7 +130,7 @@ pub fn platform_folder(arch: &str, os: &str) -> String {
 
 /// Runs the nested `cargo rustc --crate-type cdylib` for the outer build's
 /// target and profile; returns the path of the library.
-fn build_cdylib(binary: &Binary, nested_dir: &Path) -> PathBuf {
+fn build_cdylib(fmu: &Fmu, binary: &Binary, nested_dir: &Path) -> PathBuf {
     let release = var("PROFILE") == "release";
     let target = var("TARGET");
     let mut features = enabled_features();
@@ -148,6 +148,13 @@ fn build_cdylib(binary: &Binary, nested_dir: &Path) -> PathBuf {
     if release {
         cmd.arg("--release");
     }
+    let os = var("CARGO_CFG_TARGET_OS");
+    if os == "macos" {
+        // The dylib's own name, not the path it was linked at on this machine.
+        let id = fmu.model_identifier;
+        cmd.arg("--")
+            .arg(format!("-Clink-arg=-Wl,-install_name,@rpath/{id}.dylib"));
+    }
     for (key, _) in env::vars_os() {
         let key = key.to_string_lossy();
         if set_by_cargo_for_build_scripts(&key) {
@@ -164,7 +171,7 @@ fn build_cdylib(binary: &Binary, nested_dir: &Path) -> PathBuf {
             String::from_utf8_lossy(&output.stderr)
         );
     }
-    let (file, _) = dll_name(binary.lib_name, &var("CARGO_CFG_TARGET_OS"));
+    let (file, _) = dll_name(binary.lib_name, &os);
     nested_dir
         .join(&target)
         .join(if release { "release" } else { "debug" })
@@ -177,7 +184,7 @@ fn build_cdylib(binary: &Binary, nested_dir: &Path) -> PathBuf {
 /// debug builds one level further down, in `debug/`. Returns its path.
 pub fn package(fmu: &Fmu, binary: &Binary, out_dir: &Path, xml: &str, html: &str) -> PathBuf {
     let (root, triple) = target_dir(out_dir);
-    let so = build_cdylib(binary, &root.join(binary.nested_dir));
+    let so = build_cdylib(fmu, binary, &root.join(binary.nested_dir));
     let bytes = fs::read(&so).unwrap_or_else(|e| panic!("read {}: {e}", so.display()));
     let os = var("CARGO_CFG_TARGET_OS");
     let folder = platform_folder(&var("CARGO_CFG_TARGET_ARCH"), &os);

@@ -49,6 +49,7 @@ static unsigned long load_error(void) { return 0; }
 static void *lib;
 static fmi2Component c;
 static int messages; /* logger calls since the last check */
+static int refused;  /* after fmi2Error only fmi2FreeInstance (and a few others) */
 
 static void fail(const char *what, const char *arg) {
     fprintf(stderr, "host: %s %s\n", what, arg ? arg : "");
@@ -121,6 +122,7 @@ static void set(const char *arg, int integer, int refused) {
         if (s != fmi2Error) fail("a refused set did not return fmi2Error:", arg);
         if (messages == 0) fail("a refused set logged no message:", arg);
         printf("refused %s\n", arg);
+        refused = 1;
     } else if (s != fmi2OK) {
         fail("set failed:", arg);
     }
@@ -224,7 +226,7 @@ int main(int argc, char **argv) {
         }
     }
     if (c) {
-        FN(fmi2Terminate)(c);
+        if (!refused) FN(fmi2Terminate)(c);
         FN(fmi2FreeInstance)(c);
     }
     return 0;

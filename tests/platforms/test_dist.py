@@ -247,7 +247,7 @@ def test_refused_calls_return_error_with_a_message(dist, hosts, folder, fmu):
         lines = host(hosts, folder, fmu, md.guid, ["inst", op])
         log = [line for line in lines if line.startswith("log 3 ")]  # 3: fmi2Error
         assert log, lines
-        message = log[-1]
+        message = log[0]
         assert name in message and re.search(rf"\b{value:g}\b|{value}", message), message
         assert all(b in message for b in bounds), message
 
@@ -336,3 +336,22 @@ def test_every_binary_exports_the_fmi2_functions(dist, fmu, folder):
     got = exports(extracted(dist, fmu, folder), folder)
     assert needed <= got, sorted(needed - got)
     assert got == exports(extracted(dist, fmu, "linux64"), "linux64")
+
+
+@pytest.mark.parametrize("folder,minimum", [("darwin64", (10, 12)), ("aarch64-darwin", (11, 0))])
+@pytest.mark.parametrize("fmu", FMUS)
+def test_macos_binaries_need_only_the_system_and_rusts_minimum_version(dist, fmu, folder,
+                                                                       minimum):
+    fail_without("llvm-objdump")
+    path = extracted(dist, fmu, folder)
+    headers = subprocess.run(["llvm-objdump", "--macho", "--private-headers", path], check=True,
+                             capture_output=True, text=True).stdout
+    minos = tuple(int(x) for x in re.search(r"minos (\d+)\.(\d+)", headers).groups())
+    report(f"{fmu} {folder}: minimum macOS {minos[0]}.{minos[1]}")
+    assert minos <= minimum
+    used = subprocess.run(["llvm-objdump", "--macho", "--dylibs-used", path], check=True,
+                          capture_output=True, text=True).stdout.splitlines()[1:]
+    names = [line.split()[0] for line in used]
+    # Its own install name first (not this machine's build path), then system libraries.
+    assert names[0] == f"@rpath/{fmu}.dylib", names
+    assert names[1:] and all(n.startswith(("/usr/lib/", "/System/Library/")) for n in names[1:])

@@ -22,7 +22,7 @@ HOST=$(rustc -vV | sed -n 's/^host: //p')
 
 export RUSTC_BOOTSTRAP=1
 # The library's build.rs packages the FMU with a nested cargo build; not needed here.
-export VSHP_NESTED_BUILD=1
+export FMU_NESTED_BUILD=1
 export RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
 -Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
 -Cllvm-args=-sanitizer-coverage-trace-compares --cfg fuzzing -Zsanitizer=address \

@@ -24,8 +24,8 @@ need=(
 have() {
     case "$1" in
     /*) [ -e "$1" ] ;;
-    libclang.so) ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' ||
-        compgen -G '/usr/lib/llvm-*/lib/libclang.so*' >/dev/null ;;
+    libclang.so) compgen -G '/usr/lib/llvm-*/lib/libclang.so' >/dev/null ||
+        compgen -G '/usr/lib/*/libclang.so' >/dev/null ;;
     *) command -v "$1" >/dev/null 2>&1 ;;
     esac
 }

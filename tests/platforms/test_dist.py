@@ -355,3 +355,10 @@ def test_macos_binaries_need_only_the_system_and_rusts_minimum_version(dist, fmu
     # Its own install name first (not this machine's build path), then system libraries.
     assert names[0] == f"@rpath/{fmu}.dylib", names
     assert names[1:] and all(n.startswith(("/usr/lib/", "/System/Library/")) for n in names[1:])
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_native_fmu_holds_only_this_machines_binary_after_the_cross_builds(dist, fmu):
+    with zipfile.ZipFile(ROOT / "target" / "fmu" / f"{fmu}.fmu") as z:
+        folders = {n.split("/")[1] for n in z.namelist() if n.startswith("binaries/")}
+    assert folders == {"linux64"}

@@ -346,7 +346,11 @@ def test_macos_binaries_need_only_the_system_and_rusts_minimum_version(dist, fmu
     path = extracted(dist, fmu, folder)
     headers = subprocess.run(["llvm-objdump", "--macho", "--private-headers", path], check=True,
                              capture_output=True, text=True).stdout
-    minos = tuple(int(x) for x in re.search(r"minos (\d+)\.(\d+)", headers).groups())
+    # LC_BUILD_VERSION's minos, or before macOS 10.14 LC_VERSION_MIN_MACOSX's version.
+    found = re.search(r"minos (\d+)\.(\d+)|LC_VERSION_MIN_MACOSX\s+cmdsize \d+\s+version (\d+)\.(\d+)",
+                      headers)
+    assert found, headers[:3000]
+    minos = tuple(int(x) for x in found.groups() if x is not None)
     report(f"{fmu} {folder}: minimum macOS {minos[0]}.{minos[1]}")
     assert minos <= minimum
     used = subprocess.run(["llvm-objdump", "--macho", "--dylibs-used", path], check=True,

@@ -69,9 +69,9 @@ get, set and serialize its state. Per-unit quantities are on the bases <code>Q_R
             .count();
         body += &format!(
             "<p>Model Exchange (same model identifier) exposes {n} continuous states, the \
-states of the <code>der_*</code> variables, for the rigid and lumped tanh penstocks; the \
-travelling-wave penstock (a delay) is refused at fmi2ExitInitializationMode. No event \
-indicators; all nominals are 1.0.{}</p>\n",
+states of the <code>der_*</code> variables, in ascending value-reference order; the \
+travelling-wave penstock (a delay) runs there as the lumped tanh of the highest order (logged \
+at fmi2ExitInitializationMode). No event indicators; all nominals are 1.0.{}</p>\n",
             if DIRECTIONAL_DERIVATIVES {
                 " fmi2GetDirectionalDerivative gives exact partial derivatives of derivatives \
 and outputs with respect to states and inputs."

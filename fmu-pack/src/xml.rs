@@ -44,12 +44,12 @@ fn index(fmu: &Fmu, name: &str) -> usize {
         + 1
 }
 
+/// The 1-based indices of `names`, ascending (as the standard requires of
+/// `dependencies`).
 fn indices(fmu: &Fmu, names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| index(fmu, n).to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    let mut i: Vec<usize> = names.iter().map(|n| index(fmu, n)).collect();
+    i.sort_unstable();
+    i.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
 }
 
 /// Is `v` a continuous state (the state of a derivative variable)?

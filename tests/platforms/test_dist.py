@@ -151,11 +151,12 @@ SCENARIOS = {
                                 "solver": 2, "P_g": 0.6}, [(5.0, {}), (55.0, {"P_g": 0.8})]),
     "ieee-rigid": ("VSHP", {"turbine_model": 2, "penstock_model": 1, "P_g": 0.6},
                    [(5.0, {}), (55.0, {"P_g": 0.8})]),
-    "hygov-wave-external-shaft": ("VSHP", {"turbine_model": 3, "penstock_model": 2,
-                                           "shaft_model": 2, "P_g": 0.6, "omega_shaft": 1.0},
-                                  [(5.0, {}), (55.0, {"omega_shaft": 1.02, "P_g": 0.7})]),
-    "linearised-tanh": ("VSHP", {"turbine_model": 4, "penstock_model": 3, "tanh_order": 2,
-                                 "P_g": 0.6}, [(5.0, {}), (55.0, {"P_g": 0.8})]),
+    # Hygov and Linearised carry their own waterway (penstock_model has no effect).
+    "hygov-external-shaft": ("VSHP", {"turbine_model": 3, "shaft_model": 2, "P_g": 0.6,
+                                      "omega_shaft": 1.0},
+                             [(5.0, {}), (55.0, {"omega_shaft": 1.02, "P_g": 0.7})]),
+    "linearised-rk4": ("VSHP", {"turbine_model": 4, "solver": 2, "P_g": 0.6},
+                       [(5.0, {}), (55.0, {"P_g": 0.8})]),
     "generator": ("Generator", {"P_ref": 0.5, "omega": 1.0},
                   [(20.0, {}), (40.0, {"omega": 0.7})]),
 }

@@ -1,0 +1,117 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{ad8e39e2-0541-ac5c-9ddc-a4a55ad35218}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits and a speed guard; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Informational messages: initialisation, the model&apos;s notes during steps"/>
+    <Category name="logStatusWarning" description="Messages of calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that returned fmi2Fatal"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.01"/>
+  <ModelVariables>
+    <ScalarVariable name="K_f" valueReference="0" description="Droop gain: pu of power per pu of frequency deviation (20 = 5 % droop)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="1000.0" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dz" valueReference="1" description="Dead band of the droop on 1 - f_grid (pu of frequency); the droop starts from zero at its edge" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="0.5" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="H_v" valueReference="2" description="Virtual inertia constant: adds -2*H_v*df_m/dt to the set-point (0 = off)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_f" valueReference="3" description="Time constant of the frequency filter f_m whose derivative the virtual inertia uses" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0.0001" max="10.0" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_p" valueReference="4" description="Time constant of the converter&apos;s power control (first-order lag)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0.0001" max="100.0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_min" valueReference="5" description="Lower power limit (pu); the speed guard wins over it" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_max" valueReference="6" description="Converter power rating: upper power limit (pu of the plant&apos;s P_R)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="1.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_guard" valueReference="7" description="Speed guard: full power P_max at and above this speed (pu)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="3.0" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_trip" valueReference="8" description="Speed guard: no power at and below this speed, linear up to omega_guard (pu; 0 = guard off)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="3.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_rate" valueReference="9" description="Ramp limit of the drawn power |dP_g/dt| (pu/s)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="1e-6" max="1000000.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_step" valueReference="10" description="Built-in set-point step: P_ref + P_step from t = t_step on (pu), for runs without a master" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_step" valueReference="11" description="Time of the built-in set-point step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_grid" valueReference="12" description="Grid frequency (pu, 1 = nominal)" causality="input">
+      <Real unit="1" min="0.5" max="1.5" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_ref" valueReference="13" description="Power set-point before droop and virtual inertia (pu of P_R)" causality="input">
+      <Real unit="1" min="-10.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="14" description="Turbine speed from the plant model, for the speed guard (pu of n_R)" causality="input">
+      <Real unit="1" min="0.0" max="3.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_g" valueReference="15" description="Power drawn from the shaft (pu of P_R): connect to VSHP.P_g" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_e" valueReference="16" description="Power delivered to the grid (pu; lossless, equals P_g)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_star" valueReference="17" description="Set-point P_ref + droop + virtual inertia, before the limits (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_droop" valueReference="18" description="Droop share K_f*dz(1 - f_grid) of the set-point (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_inertia" valueReference="19" description="Virtual inertia share -2*H_v*df_m/dt of the set-point (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_lim" valueReference="20" description="Present upper power limit min(P_max, P_guard(omega)) (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_m" valueReference="21" description="Filtered grid frequency (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_g" valueReference="22" description="Electromagnetic torque P_g/omega (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

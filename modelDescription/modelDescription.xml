@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{457efc44-f2e3-9430-5f84-3bbac7c52930}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{c487f16e-1719-e44d-03d5-579f7d9969e6}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -164,7 +164,7 @@
     <ScalarVariable name="g_max" valueReference="37" description="Upper guide vane limit" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="T_d" valueReference="38" description="Derivative filter time constant (0: exact derivative)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_d" valueReference="38" description="Derivative filter time constant (0: exact derivative; otherwise at least 1e-4 s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="Z_0" valueReference="39" description="Penstock surge impedance T_w/T_e" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -238,7 +238,7 @@ variables! {
     g_rate => tunable(0.05, 1e-6, 100.0, "1/s", "Guide vane rate limit, both directions");
     g_min => tunable(0.0, 0.0, 1.0, "1", "Lower guide vane limit");
     g_max => tunable(1.0, 0.0, 1.0, "1", "Upper guide vane limit");
-    T_d => fixed(0.0, 0.0, 100.0, "s", "Derivative filter time constant (0: exact derivative)");
+    T_d => fixed(0.0, 0.0, 100.0, "s", "Derivative filter time constant (0: exact derivative; otherwise at least 1e-4 s)");
     // Calculated parameters.
     Z_0 => calculated("1", "Penstock surge impedance T_w/T_e");
     P_R => calculated("W", "Rated power eta_R*rho*g_grav*Q_Rt*H_Rt");

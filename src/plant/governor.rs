@@ -47,7 +47,6 @@ impl GovernorParams {
             )));
         }
         if self.T_d > 0.0 && self.T_d < T_D_MIN {
-            // (omega - x_d)/T_d would overflow for any speed difference.
             return Err(InvalidParameter(format!(
                 "T_d = {} is invalid: valid range 0 (exact derivative) or [{T_D_MIN}, 100] s",
                 self.T_d
@@ -63,9 +62,11 @@ impl GovernorParams {
     }
 }
 
-/// Shortest derivative filter: far faster than any dynamics of the plant,
-/// and long enough that the filter's derivative stays finite.
-pub const T_D_MIN: f64 = 1e-6;
+/// Shortest derivative filter (s): the shortest wave travel time and servo
+/// time constant the FMU accepts (`T_e`, `T_G`). A shorter filter is a stiff
+/// mode that the explicit integrators follow only in steps of about `T_d`, so
+/// a run would crawl (1e-6 s: a million steps per second) instead of failing.
+pub const T_D_MIN: f64 = 1e-4;
 
 /// What the governor computes at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,8 +142,10 @@ mod tests {
             ..GovernorParams::default()
         };
         assert!(p(0.0).validate().is_ok() && p(T_D_MIN).validate().is_ok());
-        let e = p(3.2e-319).validate().unwrap_err().0;
-        assert!(e.contains("T_d = ") && e.contains("valid range 0"), "{e}");
+        for bad in [3.2e-319, 2.9e-300, 1e-6, 5e-5] {
+            let e = p(bad).validate().unwrap_err().0;
+            assert!(e.contains("T_d = ") && e.contains("valid range 0"), "{e}");
+        }
     }
 
     #[test]

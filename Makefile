@@ -11,7 +11,14 @@ $(VENV)/.installed: requirements-test.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-test.txt
 	touch $@
 
-venv: $(VENV)/.installed
+# ANDES (the grid study's power system) generates its models' code on first use
+# (~15-25 s); do it once here, again whenever the venv is reinstalled.
+ANDES_CODE := $(HOME)/.andes/pycode/__init__.py
+$(ANDES_CODE): $(VENV)/.installed
+	$(VENV)/bin/andes prepare -q
+	touch $@
+
+venv: $(VENV)/.installed $(ANDES_CODE)
 
 # build.rs packages the FMU as a side effect of the build.
 fmu:

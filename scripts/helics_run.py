@@ -51,6 +51,59 @@ def _stop(procs, grace=5.0):
             proc.wait()
 
 
+def run_processes(cmds, work, timeout, pids=None, cleanup=None, env=None):
+    """Start every (name, argv) of `cmds` in `work` (log in work/<name>.log) and wait
+    until all have exited 0. A process that fails, or a run longer than `timeout`,
+    raises RuntimeError with the logs' tails; `cleanup` (if given) runs then. Every
+    process started is stopped by its pid before this returns or raises. `pids` gets
+    each pid as it is started; `env` is their environment (default: this one's).
+    Returns (launch time, exit time, the Popen objects)."""
+    procs, logs = [], []
+    t_launch = time.time()
+    try:
+        for name, cmd in cmds:
+            log = open(work / f"{name}.log", "wb")
+            logs.append(log)
+            procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                          stdin=subprocess.DEVNULL, cwd=str(work), env=env))
+            if pids is not None:
+                pids.append(procs[-1].pid)
+        # Bounded wait: the federates end after their steps, the broker once every
+        # federate has disconnected. A failing process ends the run at once.
+        deadline = time.monotonic() + timeout
+        while True:
+            codes = [proc.poll() for proc in procs]
+            for (name, _), rc in zip(cmds, codes):
+                if rc not in (None, 0):
+                    raise RuntimeError(f"{name} exited with {rc}:\n" + _tail(work / f"{name}.log"))
+            if all(rc == 0 for rc in codes):
+                break
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"federation did not finish in {timeout} s:\n" + "\n".join(
+                    f"--- {n} (rc {rc})\n{_tail(work / f'{n}.log')}"
+                    for (n, _), rc in zip(cmds, codes)))
+            time.sleep(0.02)
+        t_exit = time.time()
+    except BaseException:
+        _stop(procs)
+        if cleanup is not None:
+            cleanup()
+        raise
+    finally:
+        _stop(procs)  # stops nothing twice: a process that has ended is only waited for
+        for log in logs:
+            log.close()
+    return t_launch, t_exit, procs
+
+
+def broker_command(n_feds, port, net_timeout, timeout):
+    """helics_broker for `n_feds` federates on 127.0.0.1:`port`."""
+    return [_helics_broker(), f"--coretype={hc.CORE_TYPE}", f"-f{n_feds}",
+            f"--local_interface={hc.LOOPBACK}", f"--port={port}",
+            "--loglevel=error", f"--timeout={net_timeout:g}s",
+            f"--maxcosimduration={timeout:g}s"]
+
+
 def run(plants=1, dt=0.01, t_end=60.0, generators="shared", timeout=120.0, workdir=None,
         keep=False, fixed_ports=False, hydro_args=(), pids=None):
     """One federation run. `generators`: "shared" (one generator federate serving all
@@ -78,10 +131,7 @@ def run(plants=1, dt=0.01, t_end=60.0, generators="shared", timeout=120.0, workd
     def own_port():
         return ["--local-port", str(next(local_ports))] if fixed_ports else []
 
-    cmds = [("broker", [_helics_broker(), f"--coretype={hc.CORE_TYPE}", f"-f{n_feds}",
-                        f"--local_interface={hc.LOOPBACK}", f"--port={port}",
-                        "--loglevel=error", f"--timeout={net_timeout:g}s",
-                        f"--maxcosimduration={timeout:g}s"])]
+    cmds = [("broker", broker_command(n_feds, port, net_timeout, timeout))]
     for i in range(plants):
         cmds.append((f"hydro{i}", [py, str(SCRIPTS / "helics_hydro.py"), *common, *own_port(),
                                    "--index", str(i), "--out", str(work / f"hydro{i}.json"),
@@ -92,41 +142,8 @@ def run(plants=1, dt=0.01, t_end=60.0, generators="shared", timeout=120.0, workd
                                  *own_port(), "--first", str(first), "--count", str(count),
                                  "--out", str(work / f"gen{j}.json")]))
 
-    procs, logs = [], []
-    t_launch = time.time()
-    try:
-        for name, cmd in cmds:
-            log = open(work / f"{name}.log", "wb")
-            logs.append(log)
-            procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                                          stdin=subprocess.DEVNULL, cwd=str(work)))
-            if pids is not None:
-                pids.append(procs[-1].pid)
-        # Bounded wait: the federates end after their steps, the broker once every
-        # federate has disconnected. A failing process ends the run at once.
-        deadline = time.monotonic() + timeout
-        while True:
-            codes = [proc.poll() for proc in procs]
-            for (name, _), rc in zip(cmds, codes):
-                if rc not in (None, 0):
-                    raise RuntimeError(f"{name} exited with {rc}:\n" + _tail(work / f"{name}.log"))
-            if all(rc == 0 for rc in codes):
-                break
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"federation did not finish in {timeout} s:\n" + "\n".join(
-                    f"--- {n} (rc {rc})\n{_tail(work / f'{n}.log')}"
-                    for (n, _), rc in zip(cmds, codes)))
-            time.sleep(0.02)
-        t_exit = time.time()
-    except BaseException:
-        _stop(procs)
-        if own_dir and not keep:
-            shutil.rmtree(work, ignore_errors=True)
-        raise
-    finally:
-        _stop(procs)  # stops nothing twice: a process that has ended is only waited for
-        for log in logs:
-            log.close()
+    cleanup = (lambda: shutil.rmtree(work, ignore_errors=True)) if own_dir and not keep else None
+    t_launch, t_exit, procs = run_processes(cmds, work, timeout, pids, cleanup)
 
     hydro = [json.loads((work / f"hydro{i}.json").read_text()) for i in range(plants)]
     gen = [json.loads((work / f"gen{j}.json").read_text()) for j in range(n_gen)]

@@ -1,0 +1,152 @@
+"""The hydropower unit as the grid sees it: the converter FMU (Generator.fmu,
+docs/model.md §13) and the plant VSHP.fmu (internal shaft), both through FMPy's
+FMU2Slave, coupled inside one communication step:
+
+1. the converter steps with the grid frequency at t_k held and the turbine speed at
+   t_k with its slope (VSHP's output derivative, fmi2SetRealInputDerivatives);
+2. VSHP steps with P_g on the line from the converter's P_g at t_k to its P_g at
+   t_k+1 (the slope as input derivative), so that the energy the plant's shaft gives
+   up is the energy the converter draws, to the accuracy of that line.
+
+The converter's P_e at t_k+1 is the unit's power command to the grid for the step.
+A step that VSHP (or the converter) refuses with fmi2Discard ends the unit's run:
+`stalled` is set, the last successful time kept, nothing is stepped again.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from dataclasses import dataclass, field
+
+from fmpy.fmi1 import FMICallException
+
+from vshp_analysis.fmu import (FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, ROOT,
+                               CoSimulation)
+
+VSHP_FMU = ROOT / "target" / "fmu" / "VSHP.fmu"
+CONVERTER_FMU = ROOT / "target" / "fmu" / "Generator.fmu"
+
+# What the master records from each FMU after every step.
+CONVERTER_OUTPUTS = ["P_g", "P_e", "P_star", "P_lim"]
+PLANT_OUTPUTS = ["omega", "P_m", "g", "q", "h"]
+
+
+@dataclass
+class Stop:
+    """Why and when the unit's run ended early."""
+
+    fmu: str
+    t_last: float
+    message: str
+
+
+@dataclass
+class UnitConfig:
+    turbine_model: int = 1
+    p0: float = 0.6
+    omega_ref: float = 1.0
+    converter: dict = field(default_factory=dict)   # K_f, H_v, omega_trip, ...
+    plant: dict = field(default_factory=dict)       # further VSHP parameters
+    tolerance: float = 1e-8
+    vshp_fmu: pathlib.Path = VSHP_FMU
+    converter_fmu: pathlib.Path = CONVERTER_FMU
+
+
+class Unit:
+    """Both FMUs, initialised at the grid's start point: VSHP in equilibrium at
+    P_g = p0, omega = omega_ref; the converter in its steady state at f_grid = f0,
+    P_ref = p0 (its P_g must then be p0, checked)."""
+
+    def __init__(self, cfg: UnitConfig, f0=1.0):
+        self.cfg = cfg
+        self.plant = CoSimulation(cfg.vshp_fmu, {"turbine_model": cfg.turbine_model, **cfg.plant},
+                                  {"P_g": cfg.p0, "omega_ref": cfg.omega_ref},
+                                  tolerance=cfg.tolerance, name="vshp")
+        try:
+            omega0 = float(self.plant.get(["omega"])[0])
+            self.converter = CoSimulation(cfg.converter_fmu, dict(cfg.converter),
+                                          {"f_grid": f0, "P_ref": cfg.p0, "omega": omega0},
+                                          tolerance=cfg.tolerance, name="converter")
+        except BaseException:
+            self.plant.close()
+            raise
+        self.T_a = float(self.plant.get(["T_a"])[0])
+        self.t = 0.0
+        self.stop: Stop | None = None
+        self.P_g = float(self.converter.get(["P_g"])[0])
+        if abs(self.P_g - cfg.p0) > 1e-12:
+            self.close()
+            raise RuntimeError(f"the converter starts at P_g = {self.P_g}, not at the grid's "
+                               f"{cfg.p0}: its steady state does not match the power flow")
+        self._vr_omega = self.plant.vr(["omega"])
+        self._vr_pg = self.plant.vr(["P_g"])
+        self._vr_conv_omega = self.converter.vr(["omega"])
+
+    def outputs(self) -> dict:
+        """The recorded outputs now (after the last successful step)."""
+        out = dict(zip(CONVERTER_OUTPUTS, self.converter.get(CONVERTER_OUTPUTS)))
+        out.update(zip(PLANT_OUTPUTS, self.plant.get(PLANT_OUTPUTS)))
+        return {k: float(v) for k, v in out.items()}
+
+    def power_command(self) -> float:
+        """P_e now: the power the converter delivers to the grid."""
+        return float(self.converter.get(["P_e"])[0])
+
+    def _do_step(self, side: CoSimulation, name: str, t: float, dt: float) -> bool:
+        try:
+            side.fmu.doStep(t, dt)
+            return True
+        except FMICallException as e:
+            if e.status != FMI2_DISCARD:
+                raise RuntimeError(f"{name}: fmi2DoStep returned status {e.status} at "
+                                   f"t = {t}: {side.fmu.log_text()}") from e
+            last = side.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
+            self.stop = Stop(name, float(last), self._discard_messages())
+            return False
+
+    def _discard_messages(self) -> str:
+        """The fmi2Discard messages of both instances. FMPy's logger proxy is one
+        global pointer, so every instance's messages land in the logger registered
+        last: look in both lists."""
+        found = [m for side in (self.plant, self.converter)
+                 for status, _, m in side.fmu.messages if status == FMI2_DISCARD]
+        return " | ".join(found)
+
+    def step(self, t: float, dt: float, f_grid: float) -> bool:
+        """t -> t + dt with the grid frequency `f_grid` (pu) held. False (and `stop`
+        set) when an FMU discarded the step; the unit must not be stepped again."""
+        if self.stop is not None:
+            raise RuntimeError("the unit has stopped; it cannot be stepped")
+        omega = self.plant.fmu.getReal(self._vr_omega)[0]
+        d_omega = self.plant.fmu.getRealOutputDerivatives(self._vr_omega, [1])[0]
+        conv = self.converter
+        conv.set({"f_grid": f_grid, "omega": omega})
+        conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
+        if not self._do_step(conv, "converter", t, dt):
+            return False
+        p_g1 = float(conv.get(["P_g"])[0])
+        self.plant.fmu.setReal(self._vr_pg, [self.P_g])
+        self.plant.fmu.setRealInputDerivatives(self._vr_pg, [1], [(p_g1 - self.P_g) / dt])
+        if not self._do_step(self.plant, "VSHP", t, dt):
+            return False
+        self.P_g = p_g1
+        self.t = t + dt
+        return True
+
+    def close(self):
+        for side in ("converter", "plant"):
+            fmu = getattr(self, side, None)
+            if fmu is not None:
+                fmu.close()
+                setattr(self, side, None)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def missing_fmus() -> list[pathlib.Path]:
+    """The FMUs the unit needs that are missing (build them with `cargo build --release`)."""
+    return [p for p in (VSHP_FMU, CONVERTER_FMU) if not p.is_file()]

@@ -71,3 +71,11 @@ valgrind: venv fmu
 .PHONY: paper
 paper: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
+
+# Grid study (docs/grid-study.md): ANDES's IEEE 14-bus system with the unit
+# (Generator.fmu as the converter + VSHP.fmu) at bus 8, every turbine model in
+# every case, the checks and the HELICS variant. Summary in results/grid/,
+# figures in docs/figures/grid/. GRID_JOBS runs at a time (default: cores).
+.PHONY: grid
+grid: venv fmu
+	PYTHONPATH=analysis $(PY) -m vshp_grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md

@@ -102,16 +102,20 @@ def unit_federate(args):
                                                              h.HELICS_DATA_TYPE_DOUBLE, "")
         h.helicsFederateEnterExecutingMode(fed)
         clock.mark("executing")
-        unit = Unit(cfg, f0=h.helicsInputGetDouble(sub_f))
+        if not h.helicsInputIsUpdated(sub_f):
+            raise RuntimeError("unit0: no f_grid at t = 0")
+        f_grid = h.helicsInputGetDouble(sub_f)
+        unit = Unit(cfg, f0=f_grid)
         names = CONVERTER_OUTPUTS + PLANT_OUTPUTS
         rows = [[0.0, *(unit.outputs()[c] for c in names)]]
         for k in range(n):
             t = k * dt
             if k > 0:
                 hc.request(fed, t, "unit0")
-            if not h.helicsInputIsUpdated(sub_f):
-                raise RuntimeError(f"unit0: no new f_grid at t = {t}")
-            if not unit.step(t, dt, h.helicsInputGetDouble(sub_f)):
+                if not h.helicsInputIsUpdated(sub_f):
+                    raise RuntimeError(f"unit0: no new f_grid at t = {t}")
+                f_grid = h.helicsInputGetDouble(sub_f)
+            if not unit.step(t, dt, f_grid):
                 h.helicsPublicationPublishDouble(pub_stop, 1.0)
                 break
             h.helicsPublicationPublishDouble(pub_p, unit.power_command())

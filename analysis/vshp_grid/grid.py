@@ -12,6 +12,7 @@ the stock data (Fflag = 0), so all frequency support comes from the unit.
 from __future__ import annotations
 
 import logging
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,8 +52,12 @@ class Grid:
 
     def __init__(self, p0=0.6, disturbance: Disturbance | None = Disturbance(), dt=0.02):
         andes = _andes()
-        ss = andes.load(andes.get_case(CASE), setup=False, no_output=True,
-                        default_config=True)
+        with warnings.catch_warnings():
+            # ANDES's spreadsheet reader calls pandas in ways pandas 3 deprecates.
+            warnings.simplefilter("ignore", FutureWarning)
+            warnings.simplefilter("ignore", DeprecationWarning)
+            ss = andes.load(andes.get_case(CASE), setup=False, no_output=True,
+                            default_config=True)
         ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=UNIT_BUS, Tf=0.02, Tw=0.02, fn=F_N))
         if disturbance is not None:
             ss.add("Alter", dict(model="PQ", dev=disturbance.load, src="Ppf", attr="v",

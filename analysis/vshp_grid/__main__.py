@@ -20,12 +20,20 @@ def main(argv=None):
     s.add_argument("--t-end", type=float, default=master.T_END)
     s.add_argument("--jobs", type=int, default=None, help="runs at a time (default: cores)")
     s.add_argument("--no-helics", action="store_true")
+    w = sub.add_parser("report", help="figures and doc again from a study's results")
+    w.add_argument("--out", default="results/grid")
+    w.add_argument("--figures", default="docs/figures/grid")
+    w.add_argument("--doc", default="docs/grid-study.md")
     r = sub.add_parser("run", help="one run; its metrics as JSON")
     r.add_argument("--turbine-model", type=int, default=1, choices=list(master.TURBINE_MODELS))
     r.add_argument("--case", default="droop", choices=list(master.CASES))
     r.add_argument("--t-end", type=float, default=master.T_END)
     args = p.parse_args(argv)
 
+    if args.cmd == "report":
+        results, c = study.load(args.out)
+        report.write_all(results, study.summary(results), c, args.doc, args.figures)
+        return
     missing = missing_fmus()
     if missing:
         sys.exit(f"missing {', '.join(map(str, missing))}: run `cargo build --release`")

@@ -155,6 +155,12 @@ def rocof(t, f, t_event, window=0.5):
     return float(slopes[np.argmax(np.abs(slopes))])
 
 
+def end_slope(t, y, span=5.0):
+    """Mean slope of `y` over the last `span` seconds (is the unit still slowing down?)."""
+    k = int(np.searchsorted(t, t[-1] - span - 1e-9))
+    return float((y[-1] - y[k]) / (t[-1] - t[k])) if t[-1] > t[k] else 0.0
+
+
 def metrics(r: Result) -> dict:
     d = r.data
     return {
@@ -166,6 +172,7 @@ def metrics(r: Result) -> dict:
         "rocof_hz_s": rocof(d["t"], d["f_coi"] * F_N, r.t_event),
         "f_end_hz": float(d["f_coi"][-1] * F_N),
         "omega_min": float(d["omega"].min()),
+        "omega_end_slope": end_slope(d["t"], d["omega"]),
         "P_g_max": float(d["P_g"].max()),
         "stalled": bool(r.stalled),
         "t_stop_s": r.t_stop,

@@ -94,6 +94,14 @@ def table(rows, cases):
     return "\n".join(out)
 
 
+def _fate(r):
+    if r["stalled"]:
+        return f"{r['turbine']} stalls at {r['t_stop_s']:.1f} s"
+    trend = ("still falling at the end" if r["omega_end_slope"] < -1e-3
+             else "settled")
+    return f"{r['turbine']} ω min {r['omega_min']:.3f}, {trend}"
+
+
 def _spread(rows, case, key):
     v = [r[key] for r in rows if r["case"] == case]
     return max(v) - min(v)
@@ -195,17 +203,17 @@ Tests (`tests/python/test_grid_study.py`) assert the same bounds on their own ru
   model by at least {gains['droop'] * 1e3:.0f} mHz (droop) and {gains['droop_inertia'] * 1e3:.0f} mHz
   (droop and virtual inertia), from {none_nadir:.3f} Hz without support.
 - **The unit itself differs**: its speed dips by different amounts (ω min spread
-  {w_spread['droop']:.4f} pu with droop): the IEEE model's non-minimum-phase
-  response and its damping term, Hygov's missing surge tank and Linearised's fixed
-  gain give the energy back at different rates. For the grid this is invisible until
-  a limit is reached.
+  {w_spread['droop']:.4f} pu with droop): the four turbine models answer the falling
+  speed and the opening guide vanes with different power (the figure's third row), so
+  the shaft gives up different amounts of kinetic energy. For the grid this is
+  invisible until a limit is reached.
 - **Overload, where it matters**: without the guard the Euler unit
   {"stalls at t = " + f"{euler_un['t_stop_s']:.1f} s (VSHP returns fmi2Discard; the master reports it and stops cleanly: " + repr(euler_un.get('stop_message', ''))[:160] + ")" if euler_un["stalled"] else "does not stall"}.
-  The other models, asked for the same power, {"; ".join(f"{r['turbine']}: " + (f"stall at {r['t_stop_s']:.1f} s" if r["stalled"] else f"ω min {r['omega_min']:.3f}, no stall") for r in others_un)} within 60 s:
-  the IEEE and Hygov models let the turbine power rise as the speed falls (their damping
-  term), the Linearised model keeps its power whatever the speed, while the Euler
-  turbine's power falls with the speed (docs/model.md §4, the paper's claim 8) — the
-  feedback that runs it into the stall. With the guard the Euler unit rides through
+  The other models, asked for the same power: {"; ".join(_fate(r) for r in others_un)}.
+  The IEEE and Hygov models let the turbine power rise as the speed falls (their damping
+  term D_t·g·(1 − ω)), the Linearised model keeps its power whatever the speed, while
+  the Euler turbine's power collapses at low speed (docs/model.md §4, the paper's claim
+  8) — the feedback that runs it into the stall. With the guard the Euler unit rides through
   (ω min {euler_g['omega_min']:.3f}, nadir {euler_g['nadir_hz']:.3f} Hz against
   {euler_un['nadir_hz']:.3f} Hz unguarded: the guard protects the unit by handing the
   deficit back to the grid).

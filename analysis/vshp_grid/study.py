@@ -54,11 +54,33 @@ def summary(results) -> list[dict]:
     rows = []
     for (m, case), r in results.items():
         row = r.metrics()
+        row["T_a"] = r.T_a
         row["energy_residual_pu_s"] = checks.energy_balance(r)["max_residual_pu_s"]
         if r.stalled:
             row["stop_message"] = r.stop_message
         rows.append(row)
     return rows
+
+
+def csv_name(m, case):
+    return f"{case}_{master.TURBINE_MODELS[m].lower()}.csv"
+
+
+def load(out):
+    """(results, checks) back from a study's directory, for `report`: trajectories from
+    the CSVs, stall and energy figures from summary.json."""
+    out = pathlib.Path(out)
+    c = json.loads((out / "checks.json").read_text())
+    results = {}
+    for row in json.loads((out / "summary.json").read_text()):
+        m, case = row["turbine_model"], row["case"]
+        a = np.loadtxt(out / csv_name(m, case), delimiter=",", skiprows=1, ndmin=2)
+        dist, _ = master.case_setup(case, m)
+        results[(m, case)] = master.Result(
+            m, case, {k: a[:, i] for i, k in enumerate(master.COLUMNS)}, dist.t,
+            T_a=row["T_a"], stalled=row["stalled"], t_stop=row["t_stop_s"],
+            stop_message=row.get("stop_message", ""))
+    return results, c
 
 
 def write(out, results, c):
@@ -68,6 +90,6 @@ def write(out, results, c):
     (out / "checks.json").write_text(json.dumps(c, indent=1))
     for (m, case), r in results.items():
         cols = master.COLUMNS
-        np.savetxt(out / f"{case}_{master.TURBINE_MODELS[m].lower()}.csv",
+        np.savetxt(out / csv_name(m, case),
                    np.column_stack([r.data[k] for k in cols]), delimiter=",",
                    header=",".join(cols), comments="", fmt="%.10g")

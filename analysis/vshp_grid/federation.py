@@ -46,7 +46,7 @@ def _keys(i):
 
 
 def _setup(args):
-    return master.case_setup(args.case, args.turbine_model)
+    return master.case_setup(args.case, args.turbine_model, **json.loads(args.overrides))
 
 
 def grid_federate(args):
@@ -130,16 +130,18 @@ def unit_federate(args):
                                "stop": None if stop is None else vars(stop)})
 
 
-def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pids=None):
+def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pids=None,
+        **overrides):
     """One federation run (broker, grid, unit); the master's Result, merged from the
-    federates' rows. Every process started is stopped by its pid."""
+    federates' rows. `overrides` as for master.run (JSON-able). Every process started
+    is stopped by its pid."""
     work = pathlib.Path(tempfile.mkdtemp(prefix="grid_helics_"))
     try:
         port = hc.free_port(span=12)
         net_timeout = max(20.0, timeout / 2)
         common = ["--broker-port", str(port), "--dt", repr(dt), "--t-end", repr(t_end),
                   "--timeout", repr(net_timeout), "--turbine-model", str(turbine_model),
-                  "--case", case]
+                  "--case", case, "--overrides", json.dumps(overrides)]
         env_py = [sys.executable, "-m", "vshp_grid.federation"]
         cmds = [("broker", helics_run.broker_command(2, port, net_timeout, timeout)),
                 ("grid", [*env_py, "grid", *common, "--out", str(work / "grid.json")]),
@@ -158,7 +160,7 @@ def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pi
         rec.rows.append([*a, *b[1:]])
     if len(g["rows"]) != len(u["rows"]):
         raise RuntimeError(f"{len(g['rows'])} grid rows, {len(u['rows'])} unit rows")
-    dist, _ = master.case_setup(case, turbine_model)
+    dist, _ = master.case_setup(case, turbine_model, **overrides)
     stop = Stop(**u["stop"]) if u["stop"] else None
     executing = max(g["clock"]["executing"], u["clock"]["executing"])
     done = max(g["clock"]["done"], u["clock"]["done"])
@@ -190,6 +192,9 @@ def main(argv=None):
             q.add_argument("--t-end", type=float, default=master.T_END)
         else:
             hc.add_common_args(q)
+            q.add_argument("--overrides", default="{}",
+                           help="JSON of master.case_setup's overrides, e.g. "
+                                '\'{"converter": {"K_f": 50}}\'')
     args = p.parse_args(argv or sys.argv[1:] or ["compare"])
     if args.role in ("grid", "unit"):
         (grid_federate if args.role == "grid" else unit_federate)(args)

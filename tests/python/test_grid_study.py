@@ -111,6 +111,18 @@ def test_helics_federation_equals_the_master(fmu_path):
     assert fed.data["P_g"].max() > 0.62
 
 
+def test_helics_federation_stops_cleanly_at_a_stall(fmu_path):
+    """The unit federate's fmi2Discard ends both federates at the master's step. A stall
+    speed of 0.97 (VSHP's omega_min) brings it forward to t ~ 3.4 s."""
+    overrides = {"plant": {"omega_min": 0.97}}
+    fed = federation.run(1, "overload_unguarded", t_end=10.0, timeout=300.0, **overrides)
+    ref = master.run(1, "overload_unguarded", t_end=10.0, **overrides)
+    assert fed.stalled and ref.stalled and fed.t_stop == ref.t_stop < 10.0
+    assert "omega_min = 0.97" in fed.stop_message
+    assert federation.max_difference(fed, ref) <= 1e-9
+    assert fed.timing["returncodes"] == [0, 0, 0]
+
+
 def test_rocof_is_the_steepest_half_second_slope():
     t = np.arange(0, 5.0001, 0.02)
     f = np.where(t < 2, 60.0, 60.0 - 0.4 * (t - 2))

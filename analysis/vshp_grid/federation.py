@@ -146,8 +146,8 @@ def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pi
         cmds = [("broker", helics_run.broker_command(2, port, net_timeout, timeout)),
                 ("grid", [*env_py, "grid", *common, "--out", str(work / "grid.json")]),
                 ("unit", [*env_py, "unit", *common, "--out", str(work / "unit.json")])]
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-            [str(ROOT / "analysis"), os.environ.get("PYTHONPATH", "")]))
+        paths = [str(ROOT / "analysis"), *os.environ.get("PYTHONPATH", "").split(os.pathsep)]
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in paths if p))
         t_launch, t_exit, procs = helics_run.run_processes(cmds, work, timeout, pids, env=env)
         g = json.loads((work / "grid.json").read_text())
         u = json.loads((work / "unit.json").read_text())

@@ -94,6 +94,19 @@ def table(rows, cases):
     return "\n".join(out)
 
 
+def _agree(spread_hz):
+    if spread_hz == 0.0:
+        return "identical, bit for bit"
+    return f"equal to within {spread_hz:.1e} Hz"
+
+
+def _stall_text(r):
+    if not r["stalled"]:
+        return "does not stall"
+    return (f"stalls at t = {r['t_stop_s']:.1f} s: VSHP returns fmi2Discard, the master "
+            f"reports it and stops cleanly, the FMU's message is\n  `{r['stop_message']}`")
+
+
 def _fate(r):
     if r["stalled"]:
         return f"{r['turbine']} stalls at {r['t_stop_s']:.1f} s"
@@ -107,7 +120,8 @@ def _spread(rows, case, key):
     return max(v) - min(v)
 
 
-def write_doc(path, rows, c, fig_dir):
+def write_doc(path, rows, c, fig_dir, results_f):
+    """`results_f`: {(model, case): COI frequency (pu) per communication point}."""
     by = {(r["turbine_model"], r["case"]): r for r in rows}
     rel = pathlib.Path(fig_dir).relative_to(pathlib.Path(path).parent)
     drift = max(max(v.values()) for v in c["drift"].values())
@@ -117,7 +131,8 @@ def write_doc(path, rows, c, fig_dir):
     gains = {case: min(by[(m, case)]["nadir_hz"] - by[(m, "none")]["nadir_hz"]
                        for m in master.TURBINE_MODELS) for case in ("droop", "droop_inertia")}
     w_spread = {case: _spread(rows, case, "omega_min") for case in G1_CASES[1:]}
-    n_spread = {case: _spread(rows, case, "nadir_hz") for case in G1_CASES + G2_CASES}
+    g1_spread = max(float(np.abs(results_f[(m, case)] - results_f[(1, case)]).max())
+                    for case in G1_CASES for m in master.TURBINE_MODELS) * F_N
     euler_un, euler_g = by[(1, "overload_unguarded")], by[(1, "overload_guarded")]
     others_un = [by[(m, "overload_unguarded")] for m in (2, 3, 4)]
     helics = c.get("helics")
@@ -196,19 +211,19 @@ Tests (`tests/python/test_grid_study.py`) assert the same bounds on their own ru
 ## Where the turbine models agree, and where they do not
 
 - **The grid sees the converter, not the turbine**, as long as the unit can give what
-  the converter asks. In G1 the nadirs of the four models differ by at most
-  {max(n_spread[c_] for c_ in G1_CASES) * 1e3:.2g} mHz, so do the RoCoF and the end frequency:
-  the converter draws the same power from every turbine, and the shaft's kinetic energy
-  covers whatever the turbine does not give at once. Support raises the nadir for every
-  model by at least {gains['droop'] * 1e3:.0f} mHz (droop) and {gains['droop_inertia'] * 1e3:.0f} mHz
-  (droop and virtual inertia), from {none_nadir:.3f} Hz without support.
+  the converter asks. In G1 the COI frequency of the four models is {_agree(g1_spread)}:
+  the converter's power depends on the turbine only through its speed guard, which
+  stays inactive above ω = 0.9, and the shaft's kinetic energy covers whatever the
+  turbine does not give at once. Support raises the nadir for every model by at least
+  {gains['droop'] * 1e3:.0f} mHz (droop) and {gains['droop_inertia'] * 1e3:.0f} mHz (droop and
+  virtual inertia), from {none_nadir:.3f} Hz without support.
 - **The unit itself differs**: its speed dips by different amounts (ω min spread
   {w_spread['droop']:.4f} pu with droop): the four turbine models answer the falling
   speed and the opening guide vanes with different power (the figure's third row), so
   the shaft gives up different amounts of kinetic energy. For the grid this is
   invisible until a limit is reached.
 - **Overload, where it matters**: without the guard the Euler unit
-  {"stalls at t = " + f"{euler_un['t_stop_s']:.1f} s (VSHP returns fmi2Discard; the master reports it and stops cleanly: " + repr(euler_un.get('stop_message', ''))[:160] + ")" if euler_un["stalled"] else "does not stall"}.
+  {_stall_text(euler_un)}.
   The other models, asked for the same power: {"; ".join(_fate(r) for r in others_un)}.
   The IEEE and Hygov models let the turbine power rise as the speed falls (their damping
   term D_t·g·(1 − ω)), the Linearised model keeps its power whatever the speed, while
@@ -216,14 +231,19 @@ Tests (`tests/python/test_grid_study.py`) assert the same bounds on their own ru
   8) — the feedback that runs it into the stall. With the guard the Euler unit rides through
   (ω min {euler_g['omega_min']:.3f}, nadir {euler_g['nadir_hz']:.3f} Hz against
   {euler_un['nadir_hz']:.3f} Hz unguarded: the guard protects the unit by handing the
-  deficit back to the grid).
+  deficit back to the grid). Once the guard acts, the grid does see the turbine: the
+  guarded nadirs of the four models spread over {_spread(rows, "overload_guarded", "nadir_hz") * 1e3:.0f} mHz and
+  their end frequencies over {_spread(rows, "overload_guarded", "f_end_hz") * 1e3:.0f} mHz, because each turbine settles at
+  the speed where it gives what the guard lets the converter draw.
 
-**The paper's claim, answered**: for frequency support within the unit's capability
-the four turbine models give the same grid frequency to within
-{max(n_spread[c_] for c_ in G1_CASES) * 1e3:.2g} mHz, and a simple model is enough for the grid; the
-detailed Euler model is needed where the converter asks for more than the turbine can
-give at the speed it runs at — the only model here that shows the stall, and so the
-only one that says whether a speed guard is needed and where it must act.
+**The paper's claim, answered**: with a converter that delivers its power command
+whatever the turbine does (the variable-speed unit's point), the four turbine models give
+the same grid frequency (in G1: {_agree(g1_spread)}), so for frequency support within the
+unit's capability a simple model is enough for the grid. The detailed Euler model is
+needed where the converter asks for more than the turbine can give at the speed it runs
+at: it is the only model here that stalls within the 60 s, and so the only one that tells whether a
+speed guard is needed and where it must act. The unit's own speed excursion differs
+between the models in every case (up to {w_spread['droop']:.4f} pu with droop).
 
 ## Cost
 
@@ -262,4 +282,4 @@ def write_all(results, rows, c, doc, fig_dir):
     zoom_figure(results, fig_dir / "grid_G1_zoom.png")
     figure(results, G2_CASES, "G2: 100 MW deficit at bus 9, K_f = 100",
            fig_dir / "grid_G2_overload.png")
-    write_doc(doc, rows, c, fig_dir)
+    write_doc(doc, rows, c, fig_dir, {k: r.data["f_coi"] for k, r in results.items()})

@@ -60,11 +60,11 @@ def figure(results, cases, title, path, t_max=None):
 def zoom_figure(results, path):
     """The first seconds after the G1 step: frequency and the converter's power."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-    for case, ls in zip(G1_CASES, ["-", "--", "-."]):
-        d = results[(1, case)].data
-        axes[0].plot(d["t"], d["f_coi"] * F_N, ls=ls, label=case.replace("_", " "))
-        axes[1].plot(d["t"], d["P_e"], ls=ls, label=f"{case.replace('_', ' ')}: P_e command")
-        axes[1].plot(d["t"], d["P_inj"], ls=ls, lw=0.8, alpha=0.6)
+    for i, (case, ls) in enumerate(zip(G1_CASES, ["-", "--", "-."])):
+        d, st = results[(1, case)].data, dict(ls=ls, color=f"C{i}")
+        axes[0].plot(d["t"], d["f_coi"] * F_N, label=case.replace("_", " "), **st)
+        axes[1].plot(d["t"], d["P_e"], label=f"{case.replace('_', ' ')}: P_e command", **st)
+        axes[1].plot(d["t"], d["P_inj"], lw=0.8, alpha=0.6, **st)
     axes[0].set_ylabel("COI frequency (Hz)")
     axes[1].set_ylabel("converter power (pu); pale: injected at bus 8")
     for ax in axes:

@@ -11,7 +11,14 @@ $(VENV)/.installed: requirements-test.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-test.txt
 	touch $@
 
-venv: $(VENV)/.installed
+# ANDES (the grid study's power system) generates its models' code on first use
+# (~15-25 s); do it once here, again whenever the venv is reinstalled.
+ANDES_CODE := $(HOME)/.andes/pycode/__init__.py
+$(ANDES_CODE): $(VENV)/.installed
+	$(VENV)/bin/andes prepare -q
+	touch $@
+
+venv: $(VENV)/.installed $(ANDES_CODE)
 
 # build.rs packages the FMU as a side effect of the build.
 fmu:
@@ -80,6 +87,14 @@ valgrind: venv fmu
 .PHONY: paper
 paper: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
+
+# Grid study (docs/grid-study.md): ANDES's IEEE 14-bus system with the unit
+# (Generator.fmu as the converter + VSHP.fmu) at bus 8, every turbine model in
+# every case, the checks and the HELICS variant. Summary in results/grid/,
+# figures in docs/figures/grid/. GRID_JOBS runs at a time (default: cores).
+.PHONY: grid
+grid: venv fmu
+	PYTHONPATH=analysis $(PY) -m vshp_grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
 
 # The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
 # whose pytest run covers the same FMU functions): the best-efficiency figure

@@ -289,11 +289,15 @@ def linearised_plant_with_limits(p, P_g0, P_g, t_step, t_end, t_eval):
     ts, ys = [], []
     while t < t_end:
         stop = t_step if t < t_step else t_end
-        n = len(guards(t, y, mode))
+        # Each guard ends the mode only when it crosses the way that ends it.
+        # (Only the mode-ending guards: DOP853 at 1e-12 steps over the kinks.)
+        dirs = {"int": [1, 1], "held_hi": [-1], "held_lo": [-1],
+                "slide_hi": [-1, 1, -1], "slide_lo": [1, -1, 1]}[mode]
         events = []
-        for k in range(n):
+        for k, d in enumerate(dirs):
             ev = (lambda k: lambda tt, yy: guards(tt, yy, mode)[k])(k)
             ev.terminal = True
+            ev.direction = d
             events.append(ev)
         sol = solve_ivp(lambda tt, yy: rhs(tt, yy, mode), (t, stop), y, method="DOP853",
                         events=events, dense_output=True, rtol=1e-12, atol=1e-14)

@@ -29,7 +29,7 @@ mod variables;
 
 use build_shared::{guid_of, LOG_CATEGORIES};
 use vardef::{Causality, Initial, Kind, VarDef, Variability};
-use variables::{UNITS, VARIABLES};
+use variables::{EVENT_INDICATORS, UNITS, VARIABLES};
 
 const MODEL_IDENTIFIER: &str = "VSHP";
 const GUID_PLACEHOLDER: &str = "@VSHP_GUID@";
@@ -189,7 +189,7 @@ fn write_model_description(w: &mut Xml) {
             ("description", DESCRIPTION),
             ("generationTool", &tool),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
+            ("numberOfEventIndicators", &EVENT_INDICATORS.to_string()),
         ],
     );
     let directional = if DIRECTIONAL_DERIVATIVES {

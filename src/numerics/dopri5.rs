@@ -1,7 +1,7 @@
 //! Dormand–Prince 5(4) with step-size control and 4th-order dense output,
 //! after Hairer, Nørsett & Wanner, *Solving ODEs I* (code DOPRI5).
 
-use super::{Cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
+use super::{accept_cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
 
 /// Stage times c2..c7 (c1 = 0).
 const C: [f64; 6] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -332,13 +332,7 @@ impl Integrator for Dopri5 {
             };
             if let Some(theta) = sys.locate_switch(&dense) {
                 // End the step at the switch; the next one starts afresh.
-                dense.eval(theta, &mut self.x_cut);
-                let cut = Cut {
-                    step: &dense,
-                    theta,
-                    x1: &self.x_cut,
-                };
-                if sys.accept(&cut) == Flow::Stop {
+                if accept_cut(sys, &dense, theta, &mut self.x_cut) == Flow::Stop {
                     self.h_next = h;
                     return Outcome::Stopped { t };
                 }

@@ -40,7 +40,7 @@ pub trait OdeSystem {
 
 /// One accepted step cut short at `theta`: the integrator's step from its
 /// start up to a switch.
-pub(crate) struct Cut<'a> {
+struct Cut<'a> {
     pub step: &'a dyn DenseOutput,
     pub theta: f64,
     pub x1: &'a [f64],
@@ -59,6 +59,22 @@ impl DenseOutput for Cut<'_> {
     fn eval(&self, theta: f64, out: &mut [f64]) {
         self.step.eval(theta * self.theta, out);
     }
+}
+
+/// At a switch located at `theta` inside `step`: the state there into
+/// `x_cut`, and the step up to it offered to `sys.accept`.
+pub(crate) fn accept_cut<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    step: &dyn DenseOutput,
+    theta: f64,
+    x_cut: &mut [f64],
+) -> Flow {
+    step.eval(theta, x_cut);
+    sys.accept(&Cut {
+        step,
+        theta,
+        x1: x_cut,
+    })
 }
 
 /// Answer of `OdeSystem::accept`.

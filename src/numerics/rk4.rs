@@ -2,7 +2,7 @@
 //! output: a cheap, predictable reference for the adaptive integrator.
 
 use super::dopri5::{finite, step_to};
-use super::{Cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
+use super::{accept_cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
 
 /// Fixed-step classical RK4.
 ///
@@ -135,13 +135,7 @@ impl Integrator for Rk4 {
             };
             if let Some(theta) = sys.locate_switch(&dense) {
                 // End the step at the switch; the next one starts afresh.
-                dense.eval(theta, &mut self.x_cut);
-                let cut = Cut {
-                    step: &dense,
-                    theta,
-                    x1: &self.x_cut,
-                };
-                if sys.accept(&cut) == Flow::Stop {
+                if accept_cut(sys, &dense, theta, &mut self.x_cut) == Flow::Stop {
                     return Outcome::Stopped { t };
                 }
                 x.copy_from_slice(&self.x_cut);

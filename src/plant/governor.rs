@@ -73,7 +73,7 @@ pub enum Limit {
     High,
 }
 
-/// The discrete state of the anti-windup rule (MODEL.md section 6), whose
+/// The discrete state of the anti-windup rule (docs/model.md §6), whose
 /// switches are located in time, not smoothed.
 ///
 /// The rule stops the integrator while the output is saturated with e
@@ -129,6 +129,56 @@ pub fn guards(p: &GovernorParams, m: Windup, e: f64, u: f64, v_dot: f64, g: f64)
         Windup::Held(Limit::High) => [high, 1.0, 1.0, 1.0, r_hi, r_lo],
         Windup::Held(Limit::Low) => [low, 1.0, 1.0, 1.0, r_hi, r_lo],
         Windup::Sliding(_) => [e, v_dot, v_dot + p.k_i * e, 1.0, r_hi, r_lo],
+    }
+}
+
+/// Which way each of `guards(m)` must cross zero to mark a switch: +1 rising
+/// (the mode ends when the guard becomes positive), -1 falling, 0 either way
+/// (a kink of the right-hand side: a clamp or the rate limit). A guard that
+/// crosses the other way leaves the mode as it is; counting it as a switch
+/// would reclassify into the same mode at once, over and over.
+pub fn directions(m: Windup) -> [i8; GUARDS] {
+    match m {
+        Windup::Integrating => [1, 1, 0, 0, 0, 0],
+        Windup::Held(_) => [-1, 0, 0, 0, 0, 0],
+        Windup::Sliding(Limit::High) => [-1, 1, -1, 0, 0, 0],
+        Windup::Sliding(Limit::Low) => [1, -1, 1, 0, 0, 0],
+    }
+}
+
+/// Has guard `k` of mode `m` crossed the way that marks a switch, from
+/// `before` to `now`?
+pub fn crossed(m: Windup, k: usize, before: f64, now: f64) -> bool {
+    let (b, n) = (before > 0.0, now > 0.0);
+    match directions(m)[k] {
+        1 => !b && n,
+        -1 => b && !n,
+        _ => b != n,
+    }
+}
+
+impl Windup {
+    /// The mode as a number, for saved FMU states.
+    pub fn code(self) -> u64 {
+        match self {
+            Windup::Integrating => 0,
+            Windup::Held(Limit::Low) => 1,
+            Windup::Held(Limit::High) => 2,
+            Windup::Sliding(Limit::Low) => 3,
+            Windup::Sliding(Limit::High) => 4,
+        }
+    }
+    /// Inverse of `code`.
+    pub fn from_code(c: u64) -> Option<Windup> {
+        [
+            Windup::Integrating,
+            Windup::Held(Limit::Low),
+            Windup::Held(Limit::High),
+            Windup::Sliding(Limit::Low),
+            Windup::Sliding(Limit::High),
+        ]
+        .into_iter()
+        .find(|m| m.code() == c)
     }
 }
 
@@ -250,14 +300,20 @@ mod tests {
         assert_eq!(classify(&p, 0.1, hi, -0.1), Windup::Integrating);
         assert_eq!(classify(&p, -0.1, lo, 0.01), Windup::Sliding(Limit::Low));
         assert_eq!(classify(&p, -0.1, lo, 0.1), Windup::Integrating);
-        assert_eq!(sliding_integrator(&p, Windup::Sliding(Limit::High), 0.2), Some(0.8));
+        assert_eq!(
+            sliding_integrator(&p, Windup::Sliding(Limit::High), 0.2),
+            Some(0.8)
+        );
         // Each switching function changes sign where its mode ends.
         let g = guards(&p, Windup::Integrating, 0.1, hi - 0.01, 0.0, 0.9);
         assert!(g[0] < 0.0 && guards(&p, Windup::Integrating, 0.1, hi + 0.01, 0.0, 0.9)[0] > 0.0);
         let s = Windup::Sliding(Limit::High);
         let a = guards(&p, s, 0.1, hi, -0.001, 0.9);
         let b = guards(&p, s, 0.1, hi, 0.001, 0.9);
-        assert!(a[1] < 0.0 && b[1] > 0.0, "v_dot crossing 0: sliding -> held");
+        assert!(
+            a[1] < 0.0 && b[1] > 0.0,
+            "v_dot crossing 0: sliding -> held"
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 #![allow(non_snake_case)]
 
 use super::equilibrium::{fill_state, opening};
-use super::governor::GovernorParams;
+use super::governor::{GovernorParams, Windup, GUARDS};
 use super::system::{Algebraics, PlantOde, StopReason, NX_MAX, Q_T_REVERSE};
 use super::{Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, Structure};
 use crate::numerics::dopri5::Dopri5;
@@ -49,6 +49,10 @@ pub struct DynamicState {
     pub waves: Vec<(f64, [f64; 2])>,
     pub wave_breaks: Vec<f64>,
     pub pending_breaks: Vec<f64>,
+    /// The governor's mode, and (time, count) of the switches located at
+    /// that instant.
+    pub windup: Windup,
+    pub switches_at: (f64, u32),
 }
 
 impl Simulator {
@@ -210,6 +214,19 @@ impl Simulator {
         Outputs::new(&self.ode.p, &self.ode.evaluate(self.t + dt, &x[..n], None))
     }
 
+    /// The governor's switching functions at the current time and states:
+    /// Model Exchange's event indicators.
+    pub fn switching_functions(&self) -> [f64; GUARDS] {
+        self.ode.guards(self.t, self.states())
+    }
+
+    /// At a state event (Model Exchange): the governor's mode for the
+    /// current time and states, which may move x_i onto a sliding limit.
+    pub fn switch(&mut self) {
+        let n = self.ode.dim();
+        self.ode.switch(self.t, &mut self.x[..n]);
+    }
+
     /// Tunable governor settings; refused (and nothing changed) if invalid.
     pub fn set_governor(&mut self, gp: GovernorParams) -> Result<(), String> {
         let mut p = self.ode.p.clone();
@@ -267,6 +284,8 @@ impl Simulator {
             waves: self.ode.waves.samples().collect(),
             wave_breaks: self.ode.waves.breaks().collect(),
             pending_breaks: self.ode.pending.iter().copied().collect(),
+            windup: self.ode.windup,
+            switches_at: self.ode.switches_at,
         }
     }
 
@@ -291,6 +310,8 @@ impl Simulator {
             .restore(d.waves.iter().copied(), d.wave_breaks.iter().copied());
         self.ode.pending.clear();
         self.ode.pending.extend(d.pending_breaks.iter().copied());
+        self.ode.windup = d.windup;
+        self.ode.switches_at = d.switches_at;
         Ok(())
     }
 }

@@ -8,8 +8,8 @@ use super::turbine::{euler::Euler, hygov, ieee, ieee_power, linearised, orifice_
 use super::waterway::{dq_hr_dt, dx_st_dt, inflow_from_wave, junction_head};
 use super::{shaft, Inputs, Parameters, PenstockModel, ShaftModel, Structure, TurbineModel};
 use crate::numerics::delay::DelayLine;
-use crate::numerics::roots::boundary;
 use crate::numerics::dual::Real;
+use crate::numerics::roots::boundary;
 use crate::numerics::{DenseOutput, Flow, OdeSystem};
 use std::collections::VecDeque;
 
@@ -110,7 +110,7 @@ pub struct PlantOde {
     pub windup: Windup,
     /// (time, count) of the switches located at one instant, so that a
     /// chattering classification cannot stall the integrator.
-    switches_at: (f64, u32),
+    pub(crate) switches_at: (f64, u32),
 }
 
 /// Step of the central difference for dv/dt along the solution (s); its
@@ -350,7 +350,15 @@ impl PlantOde {
         } else {
             a.domega_dt
         };
-        let gov = governor(gp, self.windup, inputs.omega_ref, omega, w_dot, x[X_I], x[G]);
+        let gov = governor(
+            gp,
+            self.windup,
+            inputs.omega_ref,
+            omega,
+            w_dot,
+            x[X_I],
+            x[G],
+        );
         a.u = gov.u;
         a.g_ref = gov.g_ref;
         if let Some(dx) = dx {
@@ -440,7 +448,7 @@ impl PlantOde {
     }
 
     /// The governor's switching functions at (t, x) in the current mode.
-    fn guards(&self, t: f64, x: &[f64]) -> [f64; GUARDS] {
+    pub(crate) fn guards(&self, t: f64, x: &[f64]) -> [f64; GUARDS] {
         let a = self.evaluate(t, x, None);
         let e = self.inputs_at(t).omega_ref - a.omega;
         let v_dot = match self.windup {
@@ -528,14 +536,16 @@ impl OdeSystem for PlantOde {
         let n = step.x1().len();
         let mut x = [0.0; NX_MAX];
         step.eval(0.0, &mut x[..n]);
-        let signs = |g: [f64; GUARDS]| g.map(|v| v > 0.0);
-        let before = signs(self.guards(t0, &x[..n]));
-        if signs(self.guards(t0 + h, step.x1())) == before {
+        let mode = self.windup;
+        let before = self.guards(t0, &x[..n]);
+        let any_crossed =
+            |g: [f64; GUARDS]| (0..GUARDS).any(|k| governor::crossed(mode, k, before[k], g[k]));
+        if !any_crossed(self.guards(t0 + h, step.x1())) {
             return None;
         }
         let mut changed = |theta: f64| {
             step.eval(theta, &mut x[..n]);
-            signs(self.guards(t0 + theta * h, &x[..n])) != before
+            any_crossed(self.guards(t0 + theta * h, &x[..n]))
         };
         // To about 1e-12 s (relative to the time for long runs).
         let xtol = 1e-12 * t0.abs().max(1.0) / h;

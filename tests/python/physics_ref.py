@@ -317,6 +317,13 @@ def linearised_plant_with_limits(p, P_g0, P_g, t_step, t_end, t_eval):
                 _, v, _, _, _, _ = parts(t, y, mode)
                 y[1] = (hi if mode == "slide_hi" else lo) - v
         new = classify(t, y)
+        if sol.status == 1 and new == mode:
+            # The event root may lie a hair before the crossing, where the
+            # classification still sees the old mode: the guard that fired
+            # decides (sliding ends in holding only when v turns outwards).
+            k = next(k for k, te in enumerate(sol.t_events) if len(te))
+            new = {"slide_hi": ["int", "held_hi", "int"], "slide_lo": ["int", "held_lo", "int"]
+                   }.get(mode, ["int"] * 3)[k]
         if new.startswith("slide"):
             _, v, _, _, _, _ = parts(t, y, new)
             y[1] = (hi if new == "slide_hi" else lo) - v

@@ -45,7 +45,8 @@ def p_g(t):
 class Plant:
     """One VSHP instance through FMPy's low-level API."""
 
-    def __init__(self, fmu=FMU, name="vshp", start=None, unzipdir=None, tolerance=TOLERANCE):
+    def __init__(self, fmu=FMU, name="vshp", start=None, unzipdir=None, tolerance=TOLERANCE,
+                 slave=FMU2Slave, logging_on=False):
         self.md = read_model_description(str(fmu))
         self._tmp = None
         if unzipdir is None:
@@ -53,10 +54,10 @@ class Plant:
             unzipdir = extract(str(fmu), unzipdir=self._tmp)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
-        self.fmu.instantiate()
+        self.fmu = slave(guid=self.md.guid, unzipDirectory=unzipdir,
+                         modelIdentifier=self.md.coSimulation.modelIdentifier,
+                         instanceName=name)
+        self.fmu.instantiate(loggingOn=logging_on)
         self.fmu.setupExperiment(tolerance=tolerance, startTime=0.0)
         self.fmu.enterInitializationMode()
         for k, v in (start or {}).items():
@@ -158,7 +159,10 @@ def max_error(rows, reference, ref_dt):
 
 # VSHP (internal shaft) + Generator.fmu: the system of ssp/SystemStructure.ssd.
 PAIR_VSHP = {**S1_START, "shaft_model": 1, "P_g": P_G0}
-PAIR_GENERATOR = {"P_ref": P_G0, "P_step": P_G1 - P_G0, "t_step": T_STEP, "T_p": 0.1}
+# The converter's speed guard and ramp limit are off, so that the pair runs S1's
+# plain load step through the 0.1 s lag (the guard would hold the speed above 0.86).
+PAIR_GENERATOR = {"P_ref": P_G0, "P_step": P_G1 - P_G0, "t_step": T_STEP, "T_p": 0.1,
+                  "omega_trip": 0.0, "P_rate": 1e6}
 
 
 def fmu_pair(dt, t_end, zero_start=False, tolerance=None, vshp=FMU, generator=GENERATOR):

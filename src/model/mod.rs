@@ -13,8 +13,8 @@ use crate::plant::simulator::{DynamicState, OUTPUT_RATE_STEP};
 use crate::plant::system::NX_MAX;
 use crate::plant::system::{uses_waterway, FLOW, PD, X_D, X_I};
 use crate::plant::{
-    Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice, Structure,
-    TurbineModel,
+    Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice,
+    SpeedReference, Structure, TurbineModel,
 };
 use codec::{Reader, Writer};
 use variables::{Var, VARIABLES};
@@ -22,7 +22,9 @@ use variables::{Var, VARIABLES};
 const _: () = assert!(variables::TANH_ORDER_MAX == crate::plant::TANH_ORDER_MAX);
 const _: () = assert!(variables::EVENT_INDICATORS == crate::plant::governor::GUARDS);
 // The derivative variables follow the plant's state vector one to one.
-const _: () = assert!(N - Var::der_omega as usize == crate::plant::system::NX_MAX);
+const _: () = assert!(
+    Var::der_x_pd_18 as usize + 1 - Var::der_omega as usize == crate::plant::system::NX_MAX
+);
 
 const N: usize = VARIABLES.len();
 
@@ -77,6 +79,21 @@ fn is_output(v: Var) -> bool {
     VARIABLES[v as usize].causality == vardef::Causality::Output
 }
 
+/// The derivative variables, in the plant's state order.
+fn is_derivative(v: Var) -> bool {
+    (Var::der_omega as usize..=Var::der_x_pd_18 as usize).contains(&(v as usize))
+}
+
+/// States not among the outputs, and the derivatives.
+fn is_state_or_derivative(v: Var) -> bool {
+    (Var::x_i as usize..=Var::der_x_pd_18 as usize).contains(&(v as usize))
+}
+
+/// Outputs of the speed reference, outside the plant's `Outputs`.
+fn is_reference_output(v: Var) -> bool {
+    matches!(v, Var::omega_best | Var::omega_set)
+}
+
 /// The value of output `v` in `o`.
 fn output_of<R: Real>(o: &Outputs<R>, v: Var) -> R {
     match v {
@@ -108,7 +125,7 @@ fn output_of<R: Real>(o: &Outputs<R>, v: Var) -> R {
 /// states are those the derivative variables name, in their order.
 fn state_index(v: Var) -> Option<usize> {
     let name = VARIABLES[v as usize].name;
-    VARIABLES[Var::der_omega as usize..]
+    VARIABLES[Var::der_omega as usize..=Var::der_x_pd_18 as usize]
         .iter()
         .position(|d| d.derivative_of == Some(name))
 }
@@ -146,6 +163,10 @@ impl Values {
             omega_min: self.v(Var::omega_min),
             omega_max: self.v(Var::omega_max),
             governor: self.governor(),
+            h_0: self.v(Var::h_0),
+            omega_best_min: self.v(Var::omega_best_min),
+            omega_best_max: self.v(Var::omega_best_max),
+            omega_ref_rate: self.v(Var::omega_ref_rate),
         }
     }
 
@@ -180,6 +201,10 @@ impl Values {
             shaft: match code(Var::shaft_model) {
                 1 => ShaftModel::Internal,
                 _ => ShaftModel::External,
+            },
+            speed_reference: match code(Var::speed_reference) {
+                1 => SpeedReference::Input,
+                _ => SpeedReference::BestEfficiency,
             },
             solver: match code(Var::solver) {
                 1 => SolverChoice::Adaptive { tol: tolerance },
@@ -268,7 +293,7 @@ impl Hydro {
     fn state_value(&mut self, v: Var) -> Result<f64, String> {
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
-        if v as usize >= Var::der_omega as usize {
+        if is_derivative(v) {
             let k = v as usize - Var::der_omega as usize;
             return Ok(sim.derivatives()[k]);
         }
@@ -284,6 +309,31 @@ impl Hydro {
         })
     }
 
+    /// omega_best or omega_set (`v`): its value, its directional derivative
+    /// along the input changes `d_pg`, `d_omega_ref`, and its time derivative.
+    fn reference_output(
+        &mut self,
+        v: Var,
+        d_pg: f64,
+        d_omega_ref: f64,
+    ) -> Result<[f64; 3], String> {
+        self.outputs()?;
+        let sim = self.sim.as_ref().expect("outputs() built it");
+        Ok(if v == Var::omega_best {
+            let w = sim.omega_best();
+            let slope = if d_pg != 0.0 || sim.ode.input_rates.P_g != 0.0 {
+                sim.omega_best_slope()
+            } else {
+                0.0
+            };
+            [w, slope * d_pg, slope * sim.ode.input_rates.P_g]
+        } else {
+            let (w, rate) = sim.omega_set();
+            let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;
+            [w, if own { 0.0 } else { d_omega_ref }, rate]
+        })
+    }
+
     /// Puts the changed values into the plant, or refuses them unchanged.
     fn apply(&mut self, next: Values, ramps: Ramps, phase: Phase) -> Result<(), String> {
         match phase {
@@ -292,7 +342,7 @@ impl Hydro {
             }
             Phase::Stepping => {
                 let sim = self.sim.as_mut().ok_or("the plant is not initialised")?;
-                sim.set_governor(next.governor())?;
+                sim.set_tunables(next.parameters())?;
             }
         }
         self.values = next;
@@ -335,12 +385,13 @@ impl FmuModel for Hydro {
             Var::Z_0 => p.Z_0(),
             Var::P_R => p.P_R(),
             Var::eta_R => p.eta_R(),
+            v if is_reference_output(v) => self.reference_output(v, 0.0, 0.0)?[0],
             v if is_output(v) => output_of(&self.outputs()?, v),
             Var::P_g | Var::omega_ref | Var::omega_shaft => {
                 let i = INPUTS.iter().position(|&u| u == v).expect("an input");
                 self.input_at(i, self.now())
             }
-            v if v as usize >= Var::x_i as usize => self.state_value(v)?,
+            v if is_state_or_derivative(v) => self.state_value(v)?,
             v => self.v(v),
         })
     }
@@ -382,6 +433,9 @@ impl FmuModel for Hydro {
     /// linear in them, second-order accurate (~1e-12 relative) otherwise.
     fn get_output_derivative(&mut self, vr: u32) -> Result<f64, String> {
         let v = var(vr);
+        if is_reference_output(v) {
+            return Ok(self.reference_output(v, 0.0, 0.0)?[2]);
+        }
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
         let dt = OUTPUT_RATE_STEP;
@@ -416,6 +470,20 @@ impl FmuModel for Hydro {
         let s = sim.ode.s;
         if s.shaft == ShaftModel::External && sim.ode.p.governor.T_d == 0.0 {
             log("external shaft with T_d = 0: the governor's derivative term is off (set T_d > 0 to filter the measured speed)");
+        }
+        if s.speed_reference == SpeedReference::BestEfficiency {
+            let why = match s.turbine {
+                TurbineModel::Euler => "the steady state's highest eta_h",
+                TurbineModel::Ieee | TurbineModel::Hygov => {
+                    "IEEE and Hygov lose efficiency as speed rises: the lower bound omega_best_min"
+                }
+                TurbineModel::Linearised => "the Linearised model's efficiency is flat: 1",
+            };
+            log(&format!(
+                "speed_reference = 2: omega_best = {} at P_g = {} ({why})",
+                sim.omega_best(),
+                sim.ode.inputs.P_g
+            ));
         }
         let a = sim.algebraics();
         log(&format!(
@@ -454,8 +522,16 @@ impl FmuModel for Hydro {
         h: f64,
         _log: &mut dyn FnMut(&str),
     ) -> Result<StepStatus, String> {
-        if self.sim.is_none() {
+        let Some(sim) = self.sim.as_ref() else {
             return Err("the plant is not initialised".into());
+        };
+        // A restored state whose plant time differs from the host's would
+        // integrate backwards and break the wave history's time order.
+        if (sim.time() - t).abs() > 1e-9 * t.abs().max(1.0) {
+            return Err(format!(
+                "the step starts at t = {t} s but the plant is at t = {} s (inconsistent restored state)",
+                sim.time()
+            ));
         }
         self.push_inputs();
         let sim = self.sim.as_mut().expect("checked above");
@@ -472,6 +548,14 @@ impl FmuModel for Hydro {
     fn prepare_model_exchange(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
         self.model_exchange = true;
         let s = self.values.structure(self.tolerance);
+        if s.speed_reference == SpeedReference::BestEfficiency {
+            return Err(
+                "Model Exchange needs speed_reference = 1 (the input omega_ref): \
+                        the best-efficiency reference of speed_reference = 2 is advanced \
+                        at communication points (Co-Simulation)"
+                    .into(),
+            );
+        }
         if s.penstock == PenstockModel::TravellingWave && uses_waterway(s.turbine) {
             let PenstockModel::LumpedTanh(n) = ME_WAVE else {
                 unreachable!("the stand-in is a lumped tanh")
@@ -575,9 +659,12 @@ impl FmuModel for Hydro {
         };
         let (a, f) = sim.tangent(&dx, du);
         let o = Outputs::new(&sim.ode.p, &a);
+        let (d_pg, d_omega_ref) = (du.P_g, du.omega_ref);
         for (&vr, o_i) in unknowns.iter().zip(out.iter_mut()) {
             let v = var(vr);
-            *o_i = if v as usize >= Var::der_omega as usize {
+            *o_i = if is_reference_output(v) {
+                self.reference_output(v, d_pg, d_omega_ref)?[1]
+            } else if is_derivative(v) {
                 f[v as usize - Var::der_omega as usize].du
             } else if is_output(v) {
                 output_of(&o, v).du
@@ -620,6 +707,7 @@ impl FmuModel for Hydro {
                 w.u64(d.windup.code());
                 w.f64(d.switches_at.0);
                 w.u64(u64::from(d.switches_at.1));
+                w.f64(d.omega_set);
             }
         }
         for x in self.ramps.rate.iter().chain(&self.ramps.anchor) {
@@ -676,11 +764,13 @@ impl FmuModel for Hydro {
                 pending_breaks,
                 windup,
                 switches_at: (at, count),
+                omega_set: r.f64()?,
             };
             let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
             let times_ordered = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
             let wave_times: Vec<f64> = d.waves.iter().map(|s| s.0).collect();
             if !(d.t.is_finite()
+                && d.omega_set.is_finite()
                 && finite(&d.x)
                 && d.waves.iter().all(|(t, w)| t.is_finite() && finite(w))
                 && [&wave_times, &d.wave_breaks, &d.pending_breaks]
@@ -690,6 +780,19 @@ impl FmuModel for Hydro {
                 return Err("serialized state holds non-finite or unordered plant values".into());
             }
             let vals = &h.values;
+            // The travelling wave's history ends where the plant is: it is
+            // appended at every step (other penstocks keep only the start).
+            let s = vals.structure(h.tolerance);
+            let wave = s.penstock == PenstockModel::TravellingWave && uses_waterway(s.turbine);
+            let newest = d.waves.last().map(|s| s.0).filter(|_| wave);
+            let horizon = 2.0 * vals.v(Var::T_e);
+            if newest.is_some_and(|tn| tn > d.t + 1e-9 * d.t.abs().max(1.0) || d.t - tn > horizon) {
+                return Err(format!(
+                    "serialized plant time {} s does not fit its wave history (newest sample at {} s)",
+                    d.t,
+                    newest.unwrap_or(f64::NAN)
+                ));
+            }
             h.sim = Some(Simulator::resume(
                 vals.parameters(),
                 h.structure(),
@@ -705,6 +808,24 @@ impl FmuModel for Hydro {
         }
         r.finish()?;
         h.push_inputs();
+        // Finite but absurd values (a flow of 1e190, a far input ramp) would
+        // put NaN into the outputs: not a state this plant can be in.
+        if let Some(sim) = &h.sim {
+            let o = sim.outputs();
+            let outputs_finite = VARIABLES
+                .iter()
+                .zip(variables::VARS)
+                .filter(|(d, v)| {
+                    d.causality == vardef::Causality::Output && !is_reference_output(**v)
+                })
+                .all(|(_, &v)| output_of(&o, v).is_finite());
+            if !outputs_finite || sim.derivatives().iter().any(|x| !x.is_finite()) {
+                return Err(
+                    "serialized state gives non-finite outputs or derivatives: not a state of this plant"
+                        .into(),
+                );
+            }
+        }
         Ok(h)
     }
 }

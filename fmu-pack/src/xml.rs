@@ -112,7 +112,6 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
     let id = fmu.model_identifier;
-    let indicators = fmu.event_indicators.to_string();
     start(
         w,
         "fmiModelDescription",
@@ -123,7 +122,7 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
             ("description", fmu.description),
             ("generationTool", fmu.generation_tool),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", &indicators),
+            ("numberOfEventIndicators", "0"),
         ],
     );
     let directional = if fmu.directional_derivatives {

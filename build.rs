@@ -13,7 +13,7 @@ mod vardef {
 }
 
 use fmu_pack::{Binary, Fmu, Page};
-use variables::{UNITS, VARIABLES};
+use variables::{EVENT_INDICATORS, UNITS, VARIABLES};
 
 const DESCRIPTION: &str =
     "Variable speed hydropower plant: waterway (headrace tunnel, surge tank, \
@@ -35,6 +35,7 @@ const FMU: Fmu = Fmu {
     can_interpolate_inputs: true,
     max_output_derivative_order: 1,
     directional_derivatives: DIRECTIONAL_DERIVATIVES,
+    event_indicators: EVENT_INDICATORS,
     default_experiment: &[
         ("startTime", "0.0"),
         ("stopTime", "300.0"),

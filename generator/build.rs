@@ -44,6 +44,7 @@ per unit on the plant's bases",
     can_interpolate_inputs: true,
     max_output_derivative_order: 0,
     directional_derivatives: false,
+    event_indicators: 0,
     default_experiment: &[
         ("startTime", "0.0"),
         ("stopTime", "60.0"),

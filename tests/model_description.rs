@@ -31,7 +31,7 @@ fn library_serves_the_guid_of_the_xml() {
 }
 
 /// build.rs cannot see the model's trait constants: the XML's claims must
-/// match them (Model Exchange, directional derivatives).
+/// match them (Model Exchange, directional derivatives, event indicators).
 #[test]
 fn xml_claims_what_the_model_offers() {
     let xml = generated();
@@ -49,5 +49,10 @@ fn xml_claims_what_the_model_offers() {
         claims,
         if dd { interfaces } else { 0 },
         "providesDirectionalDerivative vs Hydro::DIRECTIONAL_DERIVATIVES (build.rs const)"
+    );
+    let ni = <vshp::Model as FmuModel>::EVENT_INDICATORS;
+    assert!(
+        xml.contains(&format!(r#"numberOfEventIndicators="{ni}""#)),
+        "numberOfEventIndicators vs Hydro::EVENT_INDICATORS"
     );
 }

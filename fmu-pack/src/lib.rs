@@ -48,6 +48,8 @@ pub struct Fmu<'a> {
     /// The model's `FmuModel::DIRECTIONAL_DERIVATIVES` (a test of each FMU
     /// checks that the two agree).
     pub directional_derivatives: bool,
+    /// numberOfEventIndicators: the model's `FmuModel::EVENT_INDICATORS`.
+    pub event_indicators: usize,
     /// Attributes of `<DefaultExperiment>`, in order.
     pub default_experiment: &'a [(&'a str, &'a str)],
     /// Inputs every output may depend on directly (with Model Exchange also

@@ -112,6 +112,7 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
     let id = fmu.model_identifier;
+    let indicators = fmu.event_indicators.to_string();
     start(
         w,
         "fmiModelDescription",
@@ -122,7 +123,7 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
             ("description", fmu.description),
             ("generationTool", fmu.generation_tool),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
+            ("numberOfEventIndicators", &indicators),
         ],
     );
     let directional = if fmu.directional_derivatives {

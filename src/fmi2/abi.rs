@@ -883,7 +883,7 @@ pub unsafe extern "C" fn fmi2GetEventIndicators<M: FmuModel>(
 ) -> fmi2Status {
     let f = Func::GetEventIndicators;
     with::<M>(c, f, |i| match slice_mut(eventIndicators, ni) {
-        Some(z) => i.get_event_indicators(z.len()),
+        Some(z) => i.get_event_indicators(z),
         None => i.null_argument(f, "eventIndicators"),
     })
 }

@@ -977,12 +977,17 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// This FMU has no discrete states, time or state events: the event
-    /// iteration ends at once. The continuous states changed if a setter in
-    /// Event Mode (a tunable parameter, say) made the model change them.
+    /// Updates the model's discrete state at a state event; the event
+    /// iteration then ends (no time events). The continuous states changed
+    /// if the update or a setter in Event Mode (a tunable parameter, say)
+    /// changed them.
     pub fn new_discrete_states(&mut self, info: &mut EventInfo) -> Status {
-        if let Err(s) = self.enter(Func::NewDiscreteStates) {
+        let f = Func::NewDiscreteStates;
+        if let Err(s) = self.enter(f) {
             return s;
+        }
+        if let Err(message) = self.sim.model.update_discrete_states() {
+            return self.fail(f, message);
         }
         let before = self.states_at_event.clone();
         self.remember_states();
@@ -1096,21 +1101,29 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// numberOfEventIndicators = 0.
-    pub fn get_event_indicators(&mut self, nz: usize) -> Status {
+    /// The model's `EVENT_INDICATORS` indicators; `ni` must be that number.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
         let f = Func::GetEventIndicators;
         if let Err(s) = self.enter(f) {
             return s;
         }
-        if nz != 0 {
+        let ni = M::EVENT_INDICATORS;
+        if z.len() != ni {
             return self.fail(
                 f,
                 format_args!(
-                    "ni = {nz} refused: this FMU has no event indicators (numberOfEventIndicators = 0)"
+                    "ni = {} refused: this FMU has {ni} event indicators (numberOfEventIndicators)",
+                    z.len()
                 ),
             );
         }
-        Status::Ok
+        if ni == 0 {
+            return Status::Ok;
+        }
+        match self.sim.model.get_event_indicators(z) {
+            Ok(()) => Status::Ok,
+            Err(message) => self.fail(f, message),
+        }
     }
 
     /// fmi2GetDirectionalDerivative, Model Exchange and Co-Simulation: the
@@ -1238,7 +1251,9 @@ impl<M: FmuModel> Instance<M> {
 // magic, version, GUID, state code, time, stop time, model bytes, checksum.
 
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
-const VERSION: u32 = 1;
+/// Raised whenever the form of the bytes changes (2: the model bytes may
+/// carry more of the model's state), so an older state is refused, not misread.
+const VERSION: u32 = 2;
 
 fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
     let mut out = Vec::new();

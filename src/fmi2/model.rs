@@ -98,6 +98,19 @@ pub trait FmuModel: Clone + Send + Sized {
     fn get_derivatives(&mut self, _dx: &mut [f64]) -> Result<(), String> {
         Err("Model Exchange is not supported".into())
     }
+    /// Model Exchange: numberOfEventIndicators (build.rs writes the same
+    /// number into the XML; tests/model_description.rs checks they agree).
+    const EVENT_INDICATORS: usize = 0;
+    /// Model Exchange: the event indicators at the current time and states;
+    /// an event is due where one changes sign.
+    fn get_event_indicators(&mut self, _z: &mut [f64]) -> Result<(), String> {
+        Err("this model has no event indicators".into())
+    }
+    /// Model Exchange, fmi2NewDiscreteStates: update the discrete state at
+    /// the current time and states (it may change the continuous states).
+    fn update_discrete_states(&mut self) -> Result<(), String> {
+        Ok(())
+    }
     /// Model Exchange: after an accepted integrator step. `Ok(Some(reason))`
     /// asks the host to terminate (the plant left its valid range).
     fn completed_integrator_step(&mut self) -> Result<Option<String>, String> {

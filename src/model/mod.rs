@@ -8,7 +8,7 @@ pub use crate::fmi2::vardef;
 
 use crate::fmi2::model::{FmuModel, Phase, StepStatus};
 use crate::numerics::dual::Real;
-use crate::plant::governor::GovernorParams;
+use crate::plant::governor::{GovernorParams, Windup};
 use crate::plant::simulator::{DynamicState, OUTPUT_RATE_STEP};
 use crate::plant::system::NX_MAX;
 use crate::plant::system::{uses_waterway, FLOW, PD, X_D, X_I};
@@ -20,6 +20,7 @@ use codec::{Reader, Writer};
 use variables::{Var, VARIABLES};
 
 const _: () = assert!(variables::TANH_ORDER_MAX == crate::plant::TANH_ORDER_MAX);
+const _: () = assert!(variables::EVENT_INDICATORS == crate::plant::governor::GUARDS);
 // The derivative variables follow the plant's state vector one to one.
 const _: () = assert!(
     Var::der_x_pd_18 as usize + 1 - Var::der_omega as usize == crate::plant::system::NX_MAX
@@ -607,6 +608,21 @@ impl FmuModel for Hydro {
         Ok(())
     }
 
+    const EVENT_INDICATORS: usize = variables::EVENT_INDICATORS;
+
+    fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), String> {
+        let sim = self.sim.as_ref().ok_or("the plant is not initialised")?;
+        z.copy_from_slice(&sim.switching_functions());
+        Ok(())
+    }
+
+    fn update_discrete_states(&mut self) -> Result<(), String> {
+        let sim = self.sim.as_mut().ok_or("the plant is not initialised")?;
+        sim.switch();
+        self.cache = None;
+        Ok(())
+    }
+
     fn completed_integrator_step(&mut self) -> Result<Option<String>, String> {
         let sim = self.sim.as_ref().ok_or("the plant is not initialised")?;
         Ok(sim.invalidity())
@@ -688,6 +704,9 @@ impl FmuModel for Hydro {
                 }
                 w.f64s(&d.wave_breaks);
                 w.f64s(&d.pending_breaks);
+                w.u64(d.windup.code());
+                w.f64(d.switches_at.0);
+                w.u64(u64::from(d.switches_at.1));
                 w.f64(d.omega_set);
             }
         }
@@ -728,13 +747,23 @@ impl FmuModel for Hydro {
             let waves = (0..m)
                 .map(|_| Ok((r.f64()?, [r.f64()?, r.f64()?])))
                 .collect::<Result<Vec<_>, String>>()?;
+            let wave_breaks = r.f64s()?;
+            let pending_breaks = r.f64s()?;
+            let code = r.u64()?;
+            let windup = Windup::from_code(code)
+                .ok_or_else(|| format!("serialized state holds governor mode {code}, not 0..4"))?;
+            let at = r.f64()?;
+            let count = u32::try_from(r.u64()?)
+                .map_err(|_| "serialized state holds a switch count beyond u32".to_string())?;
             let d = DynamicState {
                 t,
                 x,
                 h_next,
                 waves,
-                wave_breaks: r.f64s()?,
-                pending_breaks: r.f64s()?,
+                wave_breaks,
+                pending_breaks,
+                windup,
+                switches_at: (at, count),
                 omega_set: r.f64()?,
             };
             let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());

@@ -9,6 +9,9 @@ use super::vardef::{Causality, Initial, Kind, UnitDef, VarDef, Variability};
 /// Largest lumped-tanh order n; the FMU always declares 2*N_MAX+2 tanh states.
 pub const TANH_ORDER_MAX: usize = 8;
 
+/// numberOfEventIndicators: the governor's switching functions (docs/model.md §6).
+pub const EVENT_INDICATORS: usize = 6;
+
 pub const UNITS: &[UnitDef] = &[
     unit("1", 0, 0, 0, 0, 1.0, Some(("%", 100.0, 0.0))),
     unit("s", 0, 0, 1, 0, 1.0, None),

@@ -1,7 +1,7 @@
 //! Dormand–Prince 5(4) with step-size control and 4th-order dense output,
 //! after Hairer, Nørsett & Wanner, *Solving ODEs I* (code DOPRI5).
 
-use super::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
+use super::{accept_cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
 
 /// Stage times c2..c7 (c1 = 0).
 const C: [f64; 6] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -81,6 +81,8 @@ pub struct Dopri5 {
     xs: Vec<f64>,
     /// Dense-output coefficients of the last step, 4 blocks of `dim`.
     rcont: Vec<f64>,
+    /// The state at a switch inside the last step.
+    x_cut: Vec<f64>,
 }
 
 impl Dopri5 {
@@ -96,6 +98,7 @@ impl Dopri5 {
             k: vec![0.0; 7 * dim],
             xs: vec![0.0; dim],
             rcont: vec![0.0; 4 * dim],
+            x_cut: vec![0.0; dim],
         }
     }
 
@@ -285,6 +288,7 @@ impl Integrator for Dopri5 {
         if t >= t_end {
             return Outcome::Reached;
         }
+        sys.switch(t, x);
         sys.rhs(t, x, &mut self.k[..n]);
         let mut h = self.h_next;
         if !(h > 0.0 && h.is_finite()) {
@@ -326,6 +330,24 @@ impl Integrator for Dopri5 {
                 x1: &self.xs,
                 rcont: &self.rcont,
             };
+            if let Some(theta) = sys.locate_switch(&dense) {
+                // End the step at the switch; the next one starts afresh.
+                if accept_cut(sys, &dense, theta, &mut self.x_cut) == Flow::Stop {
+                    self.h_next = h;
+                    return Outcome::Stopped { t };
+                }
+                x.copy_from_slice(&self.x_cut);
+                t += theta * hs;
+                sys.switch(t, x);
+                sys.rhs(t, x, &mut self.k[..n]);
+                if lands && theta >= 1.0 {
+                    self.h_next = h_new;
+                    return Outcome::Reached;
+                }
+                h = h_new.min(hs);
+                rejected = false;
+                continue;
+            }
             if sys.accept(&dense) == Flow::Stop {
                 self.h_next = h;
                 return Outcome::Stopped { t };

@@ -26,6 +26,55 @@ pub trait OdeSystem {
     /// moves on. Returning `Flow::Stop` rejects the step: the integrator keeps
     /// the state at the start of this step and reports `Outcome::Stopped`.
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow;
+    /// Where in a step (before `accept`) the right-hand side switches, as
+    /// theta in (0, 1] just past the switch, if it does: the integrator then
+    /// ends the step there (accepting it up to theta) and calls `switch`.
+    fn locate_switch(&mut self, _step: &dyn DenseOutput) -> Option<f64> {
+        None
+    }
+    /// At a located switch (t, x): change the right-hand side's mode, and
+    /// `x` if the new mode needs it. Also called at the start of every
+    /// `advance`, where a jump of the inputs may have switched it.
+    fn switch(&mut self, _t: f64, _x: &mut [f64]) {}
+}
+
+/// One accepted step cut short at `theta`: the integrator's step from its
+/// start up to a switch.
+struct Cut<'a> {
+    pub step: &'a dyn DenseOutput,
+    pub theta: f64,
+    pub x1: &'a [f64],
+}
+
+impl DenseOutput for Cut<'_> {
+    fn t0(&self) -> f64 {
+        self.step.t0()
+    }
+    fn h(&self) -> f64 {
+        self.theta * self.step.h()
+    }
+    fn x1(&self) -> &[f64] {
+        self.x1
+    }
+    fn eval(&self, theta: f64, out: &mut [f64]) {
+        self.step.eval(theta * self.theta, out);
+    }
+}
+
+/// At a switch located at `theta` inside `step`: the state there into
+/// `x_cut`, and the step up to it offered to `sys.accept`.
+pub(crate) fn accept_cut<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    step: &dyn DenseOutput,
+    theta: f64,
+    x_cut: &mut [f64],
+) -> Flow {
+    step.eval(theta, x_cut);
+    sys.accept(&Cut {
+        step,
+        theta,
+        x1: x_cut,
+    })
 }
 
 /// Answer of `OdeSystem::accept`.

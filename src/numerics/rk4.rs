@@ -2,7 +2,7 @@
 //! output: a cheap, predictable reference for the adaptive integrator.
 
 use super::dopri5::{finite, step_to};
-use super::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
+use super::{accept_cut, DenseOutput, Flow, Integrator, OdeSystem, Outcome};
 
 /// Fixed-step classical RK4.
 ///
@@ -20,6 +20,8 @@ pub struct Rk4 {
     xs: Vec<f64>,
     x1: Vec<f64>,
     f1: Vec<f64>,
+    /// The state at a switch inside the last step.
+    x_cut: Vec<f64>,
 }
 
 impl Rk4 {
@@ -35,6 +37,7 @@ impl Rk4 {
             xs: v(),
             x1: v(),
             f1: v(),
+            x_cut: v(),
         }
     }
 
@@ -110,6 +113,7 @@ impl Integrator for Rk4 {
         if t >= t_end {
             return Outcome::Reached;
         }
+        sys.switch(t, x);
         sys.rhs(t, x, &mut self.f0);
         if !finite(&self.f0) {
             return Outcome::Failed { t };
@@ -129,6 +133,20 @@ impl Integrator for Rk4 {
                 x1: &self.x1,
                 f1: &self.f1,
             };
+            if let Some(theta) = sys.locate_switch(&dense) {
+                // End the step at the switch; the next one starts afresh.
+                if accept_cut(sys, &dense, theta, &mut self.x_cut) == Flow::Stop {
+                    return Outcome::Stopped { t };
+                }
+                x.copy_from_slice(&self.x_cut);
+                t += theta * h;
+                sys.switch(t, x);
+                sys.rhs(t, x, &mut self.f0);
+                if lands && theta >= 1.0 {
+                    return Outcome::Reached;
+                }
+                continue;
+            }
             if sys.accept(&dense) == Flow::Stop {
                 return Outcome::Stopped { t };
             }

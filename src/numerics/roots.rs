@@ -1,5 +1,25 @@
 //! Bracketing root finder, e.g. for locating events inside a dense-output step.
 
+/// The point in [lo, hi] where `p` turns from false (at `lo`) to true (at
+/// `hi`), by bisection to `xtol`: the returned end is one where `p` holds,
+/// so a switch located with it is always just past. Bisection, not Brent:
+/// `p` is a sign pattern of several functions, not one smooth function.
+pub fn boundary<P: FnMut(f64) -> bool>(mut p: P, lo: f64, hi: f64, xtol: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    while hi - lo > xtol {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if p(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
 /// Brent's method: a root of `f` in the bracket [a, b] (or [b, a]), combining
 /// inverse quadratic interpolation and secant steps with bisection, so it is
 /// as safe as bisection and usually superlinear.

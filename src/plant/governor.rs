@@ -78,35 +78,161 @@ pub struct GovernorOut<R = f64> {
     pub dg_dt: R,
 }
 
-/// Width of the band in u over which the anti-windup switch acts (pu).
-///
-/// The anti-windup rule of docs/model.md §6 stops the integrator exactly when u crosses a limit with e
-/// pushing outwards. When u then rests on the limit, the right-hand side
-/// switches on and off at every step (a sliding mode) and an adaptive
-/// integrator crawls across the switches. Fading the integration out over
-/// `WINDUP_BAND` inside the limit gives the same saturated behaviour with a
-/// continuous right-hand side; the integrator's own time constant there is
-/// WINDUP_BAND/(k_i*|e|), e.g. 6 ms at k_i = 0.172 and |e| = 0.1, which both
-/// integrators resolve. Away from the limits the rule is exact (decision D14).
-pub const WINDUP_BAND: f64 = 1e-4;
+/// Which limit of the guide vane reference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    Low,
+    High,
+}
 
-/// 1 where the integrator runs, 0 where the rule of docs/model.md §6 stops it, and a
-/// linear fade over `WINDUP_BAND` in between.
-fn integration_factor<R: Real>(p: &GovernorParams, u: R, e: R) -> R {
-    if e.re() > 0.0 {
-        (-(u - p.g_max) / WINDUP_BAND).clamp(0.0, 1.0)
-    } else if e.re() < 0.0 {
-        ((u - p.g_min) / WINDUP_BAND).clamp(0.0, 1.0)
-    } else {
-        R::cst(1.0)
+/// The discrete state of the anti-windup rule (docs/model.md §6), whose
+/// switches are located in time, not smoothed.
+///
+/// The rule stops the integrator while the output is saturated with e
+/// pushing outwards. When u then drifts back towards the limit while the
+/// integrating rule would push it out again, the exact solution slides
+/// along u = limit (Filippov): the integrator runs just fast enough to hold
+/// u there. `Sliding` is that motion, with x_i given algebraically by
+/// `limit - v` (v = k_p*e - k_d*w', the part of u without x_i) instead of
+/// switching on and off at every step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Windup {
+    /// dx_i/dt = k_i*e.
+    #[default]
+    Integrating,
+    /// dx_i/dt = 0 while u is beyond the limit with e pushing outwards.
+    Held(Limit),
+    /// u = limit; x_i = limit - v, restored in the state at every switch.
+    Sliding(Limit),
+}
+
+impl GovernorParams {
+    fn limit(&self, l: Limit) -> f64 {
+        match l {
+            Limit::Low => self.g_min,
+            Limit::High => self.g_max,
+        }
     }
 }
 
-/// e = omega_ref - omega; u = k_p*e + x_i - k_d*w'; g_ref = clamp(u);
-/// the integrator stops while the output is saturated in the direction of e
-/// (anti-windup) and the servo is rate limited.
+/// How close to a limit u counts as on it at a located switch (pu): the
+/// switch times are found to about 1e-12 s, so u is within |du/dt|*1e-12.
+const ON_LIMIT: f64 = 1e-9;
+
+/// Number of switching functions (`guards`).
+pub const GUARDS: usize = 6;
+
+/// Functions of the state whose sign changes mark every switch of the
+/// governor's right-hand side in mode `m`: the anti-windup rule engaging
+/// or releasing, g_ref reaching g_min or g_max, and the rate limit engaging
+/// or releasing. `v_dot` is dv/dt along the solution (only read in
+/// `Sliding`). Unused entries are constant.
+pub fn guards(p: &GovernorParams, m: Windup, e: f64, u: f64, v_dot: f64, g: f64) -> [f64; GUARDS] {
+    let g_ref = match m {
+        Windup::Sliding(l) => p.limit(l),
+        _ => u.clamp(p.g_min, p.g_max),
+    };
+    let rate = (g_ref - g) / p.T_G;
+    let (r_hi, r_lo) = (rate - p.g_rate, rate + p.g_rate);
+    let high = (u - p.g_max).min(e);
+    let low = (p.g_min - u).min(-e);
+    match m {
+        Windup::Integrating => [high, low, u - p.g_max, u - p.g_min, r_hi, r_lo],
+        Windup::Held(Limit::High) => [high, 1.0, 1.0, 1.0, r_hi, r_lo],
+        Windup::Held(Limit::Low) => [low, 1.0, 1.0, 1.0, r_hi, r_lo],
+        Windup::Sliding(_) => [e, v_dot, v_dot + p.k_i * e, 1.0, r_hi, r_lo],
+    }
+}
+
+/// Which way each of `guards(m)` must cross zero to mark a switch: +1 rising
+/// (the mode ends when the guard becomes positive), -1 falling, 0 either way
+/// (a kink of the right-hand side: a clamp or the rate limit). A guard that
+/// crosses the other way leaves the mode as it is; counting it as a switch
+/// would reclassify into the same mode at once, over and over.
+pub fn directions(m: Windup) -> [i8; GUARDS] {
+    match m {
+        Windup::Integrating => [1, 1, 0, 0, 0, 0],
+        Windup::Held(_) => [-1, 0, 0, 0, 0, 0],
+        Windup::Sliding(Limit::High) => [-1, 1, -1, 0, 0, 0],
+        Windup::Sliding(Limit::Low) => [1, -1, 1, 0, 0, 0],
+    }
+}
+
+/// Has guard `k` of mode `m` crossed the way that marks a switch, from
+/// `before` to `now`?
+pub fn crossed(m: Windup, k: usize, before: f64, now: f64) -> bool {
+    let (b, n) = (before > 0.0, now > 0.0);
+    match directions(m)[k] {
+        1 => !b && n,
+        -1 => b && !n,
+        _ => b != n,
+    }
+}
+
+impl Windup {
+    /// The mode as a number, for saved FMU states.
+    pub fn code(self) -> u64 {
+        match self {
+            Windup::Integrating => 0,
+            Windup::Held(Limit::Low) => 1,
+            Windup::Held(Limit::High) => 2,
+            Windup::Sliding(Limit::Low) => 3,
+            Windup::Sliding(Limit::High) => 4,
+        }
+    }
+    /// Inverse of `code`.
+    pub fn from_code(c: u64) -> Option<Windup> {
+        [
+            Windup::Integrating,
+            Windup::Held(Limit::Low),
+            Windup::Held(Limit::High),
+            Windup::Sliding(Limit::Low),
+            Windup::Sliding(Limit::High),
+        ]
+        .into_iter()
+        .find(|m| m.code() == c)
+    }
+}
+
+/// The mode that holds just after a switch, from the error e, the output u
+/// (with the state's x_i; on the limit when leaving `Sliding`) and dv/dt.
+pub fn classify(p: &GovernorParams, e: f64, u: f64, v_dot: f64) -> Windup {
+    let push = v_dot + p.k_i * e; // du/dt with the integrator running
+    if e > 0.0 && u >= p.g_max - ON_LIMIT {
+        if u > p.g_max + ON_LIMIT || v_dot >= 0.0 {
+            Windup::Held(Limit::High)
+        } else if push > 0.0 {
+            Windup::Sliding(Limit::High)
+        } else {
+            Windup::Integrating
+        }
+    } else if e < 0.0 && u <= p.g_min + ON_LIMIT {
+        if u < p.g_min - ON_LIMIT || v_dot <= 0.0 {
+            Windup::Held(Limit::Low)
+        } else if push < 0.0 {
+            Windup::Sliding(Limit::Low)
+        } else {
+            Windup::Integrating
+        }
+    } else {
+        Windup::Integrating
+    }
+}
+
+/// x_i that puts u on the limit of a sliding mode, from v = u - x_i.
+pub fn sliding_integrator(p: &GovernorParams, m: Windup, v: f64) -> Option<f64> {
+    match m {
+        Windup::Sliding(l) => Some(p.limit(l) - v),
+        _ => None,
+    }
+}
+
+/// e = omega_ref - omega; u = k_p*e + x_i - k_d*w'; g_ref = clamp(u) (the
+/// limit itself while sliding); the integrator runs only in
+/// `Windup::Integrating`, and the servo is rate limited.
 pub fn governor<R: Real>(
     p: &GovernorParams,
+    mode: Windup,
     omega_ref: R,
     omega: R,
     w_dot: R,
@@ -115,8 +241,11 @@ pub fn governor<R: Real>(
 ) -> GovernorOut<R> {
     let e = omega_ref - omega;
     let u = e * p.k_p + x_i - w_dot * p.k_d;
-    let g_ref = u.clamp(p.g_min, p.g_max);
-    let dx_i_dt = e * p.k_i * integration_factor(p, u, e);
+    let (g_ref, dx_i_dt) = match mode {
+        Windup::Integrating => (u.clamp(p.g_min, p.g_max), e * p.k_i),
+        Windup::Held(_) => (u.clamp(p.g_min, p.g_max), R::cst(0.0)),
+        Windup::Sliding(l) => (R::cst(p.limit(l)), R::cst(0.0)),
+    };
     let dg_dt = ((g_ref - g) / p.T_G).clamp(-p.g_rate, p.g_rate);
     GovernorOut {
         u,
@@ -151,7 +280,7 @@ mod tests {
     #[test]
     fn proportional_and_integral_action_at_rest() {
         let p = GovernorParams::default();
-        let o = governor(&p, 1.0, 0.99, 0.0, 0.5, 0.5);
+        let o = governor(&p, Windup::Integrating, 1.0, 0.99, 0.0, 0.5, 0.5);
         assert!((o.u - (0.5 + 1.8 * 0.01)).abs() < 1e-15);
         assert!((o.dx_i_dt - 0.172 * 0.01).abs() < 1e-15);
         // (g_ref - g)/T_G = 0.036 < g_rate: not rate limited.
@@ -161,42 +290,65 @@ mod tests {
     #[test]
     fn rate_limit_and_saturation() {
         let p = GovernorParams::default();
-        let o = governor(&p, 1.0, 0.5, 0.0, 0.9, 0.2);
+        let held = Windup::Held(Limit::High);
+        let o = governor(&p, held, 1.0, 0.5, 0.0, 0.9, 0.2);
         assert_eq!(o.g_ref, 1.0);
         assert_eq!(o.dg_dt, 0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the upper limit with e > 0");
-        let o = governor(&p, 1.0, 1.5, 0.0, 0.1, 0.8);
+        let o = governor(&p, Windup::Held(Limit::Low), 1.0, 1.5, 0.0, 0.1, 0.8);
         assert_eq!(o.g_ref, 0.0);
         assert_eq!(o.dg_dt, -0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the lower limit with e < 0");
-        // Just inside a limit, within the band, the integration fades out.
-        let o = governor(
-            &p,
-            1.0,
-            0.99,
-            0.0,
-            1.0 - 1.8 * 0.01 - WINDUP_BAND / 2.0,
-            0.9,
-        );
-        assert!(
-            (o.dx_i_dt - 0.5 * 0.172 * 0.01).abs() < 1e-12,
-            "{}",
-            o.dx_i_dt
-        );
+        // Sliding: g_ref on the limit whatever x_i holds, integrator still.
+        let o = governor(&p, Windup::Sliding(Limit::High), 1.0, 0.99, 0.0, 0.3, 0.9);
+        assert_eq!((o.g_ref, o.dx_i_dt), (1.0, 0.0));
         // Saturated high while e < 0 pulls back inwards: the integrator unwinds.
-        let o = governor(&p, 1.0, 1.1, 0.0, 1.5, 1.0);
+        let o = governor(&p, Windup::Integrating, 1.0, 1.1, 0.0, 1.5, 1.0);
         assert!(o.u > 1.0);
         assert!((o.dx_i_dt - 0.172 * -0.1).abs() < 1e-15);
     }
 
     #[test]
+    fn classification_follows_the_filippov_rule() {
+        let p = GovernorParams::default();
+        let (hi, lo) = (p.g_max, p.g_min);
+        // Inside the limits, or e pulling inwards: integrating.
+        assert_eq!(classify(&p, 0.1, 0.5, 0.0), Windup::Integrating);
+        assert_eq!(classify(&p, -0.1, hi + 0.1, 0.0), Windup::Integrating);
+        // Beyond the limit with e outwards: held, whatever u does.
+        assert_eq!(classify(&p, 0.1, hi + 0.1, -5.0), Windup::Held(Limit::High));
+        assert_eq!(classify(&p, -0.1, lo - 0.1, 5.0), Windup::Held(Limit::Low));
+        // On the limit: held if u moves outwards by itself, sliding if only
+        // the integrator pushes it outwards, integrating if nothing does.
+        assert_eq!(classify(&p, 0.1, hi, 0.01), Windup::Held(Limit::High));
+        assert_eq!(classify(&p, 0.1, hi, -0.01), Windup::Sliding(Limit::High));
+        assert_eq!(classify(&p, 0.1, hi, -0.1), Windup::Integrating);
+        assert_eq!(classify(&p, -0.1, lo, 0.01), Windup::Sliding(Limit::Low));
+        assert_eq!(classify(&p, -0.1, lo, 0.1), Windup::Integrating);
+        assert_eq!(
+            sliding_integrator(&p, Windup::Sliding(Limit::High), 0.2),
+            Some(0.8)
+        );
+        // Each switching function changes sign where its mode ends.
+        let g = guards(&p, Windup::Integrating, 0.1, hi - 0.01, 0.0, 0.9);
+        assert!(g[0] < 0.0 && guards(&p, Windup::Integrating, 0.1, hi + 0.01, 0.0, 0.9)[0] > 0.0);
+        let s = Windup::Sliding(Limit::High);
+        let a = guards(&p, s, 0.1, hi, -0.001, 0.9);
+        let b = guards(&p, s, 0.1, hi, 0.001, 0.9);
+        assert!(
+            a[1] < 0.0 && b[1] > 0.0,
+            "v_dot crossing 0: sliding -> held"
+        );
+    }
+
+    #[test]
     fn derivative_acts_on_measured_speed_only() {
         let p = GovernorParams::default();
-        let a = governor(&p, 1.0, 1.0, 0.0, 0.5, 0.5);
-        let b = governor(&p, 0.95, 1.0, 0.0, 0.5, 0.5);
+        let a = governor(&p, Windup::Integrating, 1.0, 1.0, 0.0, 0.5, 0.5);
+        let b = governor(&p, Windup::Integrating, 0.95, 1.0, 0.0, 0.5, 0.5);
         // A reference step moves u by k_p*delta only: no derivative kick (D8).
         assert!(((a.u - b.u) - 1.8 * 0.05).abs() < 1e-14);
-        let c = governor(&p, 1.0, 1.0, 0.01, 0.5, 0.5);
+        let c = governor(&p, Windup::Integrating, 1.0, 1.0, 0.01, 0.5, 0.5);
         assert!(((a.u - c.u) - 0.696 * 0.01).abs() < 1e-15);
     }
 }

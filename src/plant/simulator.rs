@@ -4,6 +4,7 @@
 
 use super::best_speed;
 use super::equilibrium::{fill_state, opening};
+use super::governor::{Windup, GUARDS};
 use super::system::{Algebraics, PlantOde, StopReason, NX_MAX, Q_T_REVERSE};
 use super::{
     Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, SpeedReference, Structure,
@@ -54,6 +55,10 @@ pub struct DynamicState {
     pub waves: Vec<(f64, [f64; 2])>,
     pub wave_breaks: Vec<f64>,
     pub pending_breaks: Vec<f64>,
+    /// The governor's mode, and (time, count) of the switches located at
+    /// that instant.
+    pub windup: Windup,
+    pub switches_at: (f64, u32),
     /// The governor's speed reference (the rate-limited omega_best with
     /// speed_reference = 2; the input omega_ref otherwise).
     pub omega_set: f64,
@@ -264,6 +269,19 @@ impl Simulator {
         Outputs::new(&self.ode.p, &self.ode.evaluate(self.t + dt, &x[..n], None))
     }
 
+    /// The governor's switching functions at the current time and states:
+    /// Model Exchange's event indicators.
+    pub fn switching_functions(&self) -> [f64; GUARDS] {
+        self.ode.guards(self.t, self.states())
+    }
+
+    /// At a state event (Model Exchange): the governor's mode for the
+    /// current time and states, which may move x_i onto a sliding limit.
+    pub fn switch(&mut self) {
+        let n = self.ode.dim();
+        self.ode.switch(self.t, &mut self.x[..n]);
+    }
+
     /// Tunable settings (governor, reservoir head h_0, reference rate limit)
     /// changed between steps; refused (and nothing changed) if invalid. A
     /// change is a step of the boundary conditions, tracked through the wave
@@ -358,6 +376,8 @@ impl Simulator {
             waves: self.ode.waves.samples().collect(),
             wave_breaks: self.ode.waves.breaks().collect(),
             pending_breaks: self.ode.pending.iter().copied().collect(),
+            windup: self.ode.windup,
+            switches_at: self.ode.switches_at,
             omega_set: self.omega_set().0,
         }
     }
@@ -383,6 +403,8 @@ impl Simulator {
             .restore(d.waves.iter().copied(), d.wave_breaks.iter().copied());
         self.ode.pending.clear();
         self.ode.pending.extend(d.pending_breaks.iter().copied());
+        self.ode.windup = d.windup;
+        self.ode.switches_at = d.switches_at;
         if self.best_efficiency() {
             self.ode.inputs.omega_ref = d.omega_set;
             self.ode.input_rates.omega_ref = 0.0;

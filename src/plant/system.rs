@@ -2,13 +2,14 @@
 //! side and the wave history it records after every accepted step.
 #![allow(non_snake_case)]
 
-use super::governor::{derivative_filter, governor};
+use super::governor::{self, derivative_filter, governor, Windup, GUARDS};
 use super::penstock::{wave_lower_end, LumpedTanh, PD_STATES_MAX};
 use super::turbine::{euler::Euler, hygov, ieee, ieee_power, linearised, orifice_flow_rate};
 use super::waterway::{dq_hr_dt, dx_st_dt, inflow_from_wave, junction_head};
 use super::{shaft, Inputs, Parameters, PenstockModel, ShaftModel, Structure, TurbineModel};
 use crate::numerics::delay::DelayLine;
 use crate::numerics::dual::Real;
+use crate::numerics::roots::boundary;
 use crate::numerics::{DenseOutput, Flow, OdeSystem};
 use std::collections::VecDeque;
 
@@ -107,7 +108,20 @@ pub struct PlantOde {
     /// land on them and the history is not interpolated across them.
     pub(crate) pending: VecDeque<f64>,
     pub(crate) stop: Option<StopReason>,
+    /// The anti-windup rule's discrete state (located switches).
+    pub windup: Windup,
+    /// (time, count) of the switches located at one instant, so that a
+    /// chattering classification cannot stall the integrator.
+    pub(crate) switches_at: (f64, u32),
 }
+
+/// Step of the central difference for dv/dt along the solution (s); its
+/// error (dt^2/6)*v''' stays far below the switching decisions it serves.
+const V_DOT_STEP: f64 = 1e-6;
+
+/// Switches located at one instant before the rest of the step is taken
+/// without locating (a safeguard against a mode that flips at once).
+const MAX_SWITCHES_AT_ONCE: u32 = 8;
 
 impl PlantOde {
     pub fn new(p: Parameters, s: Structure, inputs: Inputs) -> PlantOde {
@@ -140,6 +154,8 @@ impl PlantOde {
             pending: VecDeque::with_capacity(capacity / WAVE_SAMPLES_PER_STEP),
             wave_spacing: finest / WAVE_SAMPLES_PER_STEP as f64,
             stop: None,
+            windup: Windup::Integrating,
+            switches_at: (f64::NAN, 0),
             p,
             s,
             inputs,
@@ -336,7 +352,15 @@ impl PlantOde {
         } else {
             a.domega_dt
         };
-        let gov = governor(gp, inputs.omega_ref, omega, w_dot, x[X_I], x[G]);
+        let gov = governor(
+            gp,
+            self.windup,
+            inputs.omega_ref,
+            omega,
+            w_dot,
+            x[X_I],
+            x[G],
+        );
         a.u = gov.u;
         a.g_ref = gov.g_ref;
         a.h_0 = R::cst(p.gross_head(self.s.turbine));
@@ -401,6 +425,40 @@ impl PlantOde {
             return Some(StopReason::ReverseFlow { q_t: x[FLOW] });
         }
         None
+    }
+}
+
+impl PlantOde {
+    /// v = u - x_i (the governor output without its integrator) at (t, x).
+    fn v(&self, t: f64, x: &[f64]) -> f64 {
+        self.evaluate(t, x, None).u - x[X_I]
+    }
+
+    /// dv/dt along the solution through (t, x), by a central difference.
+    fn v_dot(&self, t: f64, x: &[f64]) -> f64 {
+        let n = x.len();
+        let mut f = [0.0; NX_MAX];
+        self.rhs(t, x, &mut f[..n]);
+        let dt = V_DOT_STEP;
+        let along = |s: f64| {
+            let mut y = [0.0; NX_MAX];
+            for ((y, &x), &f) in y[..n].iter_mut().zip(x).zip(&f[..n]) {
+                *y = x + s * dt * f;
+            }
+            self.v(t + s * dt, &y[..n])
+        };
+        (along(1.0) - along(-1.0)) / (2.0 * dt)
+    }
+
+    /// The governor's switching functions at (t, x) in the current mode.
+    pub(crate) fn guards(&self, t: f64, x: &[f64]) -> [f64; GUARDS] {
+        let a = self.evaluate(t, x, None);
+        let e = self.inputs_at(t).omega_ref - a.omega;
+        let v_dot = match self.windup {
+            Windup::Sliding(_) => self.v_dot(t, x),
+            _ => 0.0,
+        };
+        governor::guards(&self.p.governor, self.windup, e, a.u, v_dot, x[G].max(0.0))
     }
 }
 
@@ -471,6 +529,52 @@ impl OdeSystem for PlantOde {
             Some(&b) => cap.min(b - t),
             None => cap,
         }
+    }
+
+    fn locate_switch(&mut self, step: &dyn DenseOutput) -> Option<f64> {
+        let (t0, h) = (step.t0(), step.h());
+        if self.switches_at.0 == t0 && self.switches_at.1 >= MAX_SWITCHES_AT_ONCE {
+            return None;
+        }
+        let n = step.x1().len();
+        let mut x = [0.0; NX_MAX];
+        step.eval(0.0, &mut x[..n]);
+        let mode = self.windup;
+        let before = self.guards(t0, &x[..n]);
+        let any_crossed =
+            |g: [f64; GUARDS]| (0..GUARDS).any(|k| governor::crossed(mode, k, before[k], g[k]));
+        if !any_crossed(self.guards(t0 + h, step.x1())) {
+            return None;
+        }
+        let mut changed = |theta: f64| {
+            step.eval(theta, &mut x[..n]);
+            any_crossed(self.guards(t0 + theta * h, &x[..n]))
+        };
+        // To about 1e-12 s (relative to the time for long runs).
+        let xtol = 1e-12 * t0.abs().max(1.0) / h;
+        Some(boundary(&mut changed, 0.0, 1.0, xtol))
+    }
+
+    fn switch(&mut self, t: f64, x: &mut [f64]) {
+        let gp = self.p.governor;
+        let v = self.v(t, x);
+        if let Some(x_i) = governor::sliding_integrator(&gp, self.windup, v) {
+            x[X_I] = x_i;
+        }
+        let e = self.inputs_at(t).omega_ref - self.evaluate(t, x, None).omega;
+        let u = v + x[X_I];
+        let next = governor::classify(&gp, e, u, self.v_dot(t, x));
+        if next != self.windup {
+            self.windup = next;
+            if let Some(x_i) = governor::sliding_integrator(&gp, next, v) {
+                x[X_I] = x_i;
+            }
+        }
+        self.switches_at = if self.switches_at.0 == t {
+            (t, self.switches_at.1 + 1)
+        } else {
+            (t, 1)
+        };
     }
 
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {

@@ -223,3 +223,120 @@ def euler_rigid_energy(p, s):
               + 0.5 * p["T_a"] * s["omega"] ** 2 * c_rot)
     generator = s["P_g"] * c_rot * np.ones_like(s["q_hr"])
     return s["q_hr"], losses, generator, stored
+
+
+def linearised_plant_with_limits(p, P_g0, P_g, t_step, t_end, t_eval):
+    """The Linearised plant of `linearised_plant` with every limit of §6: g_ref
+    clamped to [g_min, g_max], the servo rate limit, and the conditional
+    anti-windup rule, whose switches scipy locates as events. Where u rests on
+    a limit while only the integrator pushes it outwards, the exact (Filippov)
+    solution slides along u = limit; there x_i follows algebraically from
+    u = limit, with dv/dt (v = u - x_i) in closed form. omega_ref = 1, T_d = 0.
+
+    Written from docs/model.md §4.4, §5 and §6; nothing is shared with the
+    FMU's implementation. Returns dict of omega, g, P_m, x_i on t_eval and the
+    list of (time, mode) switches."""
+    T_w, T_a, k_p, k_i, k_d, T_G = (p[k] for k in ("T_w", "T_a", "k_p", "k_i", "k_d", "T_G"))
+    lo, hi, rate = p["g_min"], p["g_max"], p["g_rate"]
+
+    def parts(t, y, mode):
+        """e, w', v, u, g_ref, the three derivatives of (omega, g, x) and dv/dt."""
+        omega, x_i, g, x = y
+        P_g_t = P_g0 if t < t_step else P_g
+        P_m = 3.0 * x - 2.0 * max(g, 0.0)
+        w1 = (P_m - P_g_t) / (T_a * omega)
+        e = 1.0 - omega
+        v = k_p * e - k_d * w1
+        u = {"slide_hi": hi, "slide_lo": lo}.get(mode, v + x_i)
+        g_ref = min(max(u, lo), hi)
+        dg = min(max((g_ref - g) / T_G, -rate), rate)
+        dx = (max(g, 0.0) - x) / (T_w / 2.0)
+        dw1 = ((3.0 * dx - 2.0 * dg) * T_a * omega - (P_m - P_g_t) * T_a * w1) / (T_a * omega) ** 2
+        v_dot = -k_p * w1 - k_d * dw1
+        return e, v, u, g_ref, (w1, dg, dx), v_dot
+
+    def rhs(t, y, mode):
+        e, _, _, _, (w1, dg, dx), _ = parts(t, y, mode)
+        return [w1, k_i * e if mode == "int" else 0.0, dg, dx]
+
+    def guards(t, y, mode):
+        e, v, u, g_ref, _, v_dot = parts(t, y, mode)
+        g = y[2]
+        r = (g_ref - g) / T_G
+        common = [r - rate, r + rate]
+        if mode == "int":
+            return [min(u - hi, e), min(lo - u, -e), u - hi, u - lo] + common
+        if mode == "held_hi":
+            return [min(u - hi, e)] + common
+        if mode == "held_lo":
+            return [min(lo - u, -e)] + common
+        return [e, v_dot, v_dot + k_i * e] + common
+
+    def classify(t, y):
+        e, v, u, _, _, v_dot = parts(t, y, "int")
+        if e > 0 and u >= hi - 1e-9:
+            if u > hi + 1e-9 or v_dot >= 0:
+                return "held_hi"
+            return "slide_hi" if v_dot + k_i * e > 0 else "int"
+        if e < 0 and u <= lo + 1e-9:
+            if u < lo - 1e-9 or v_dot <= 0:
+                return "held_lo"
+            return "slide_lo" if v_dot + k_i * e < 0 else "int"
+        return "int"
+
+    y = np.array([1.0, P_g0, P_g0, P_g0])
+    t, mode, switches = 0.0, "int", []
+    ts, ys = [], []
+    while t < t_end:
+        stop = t_step if t < t_step else t_end
+        # Each guard ends the mode only when it crosses the way that ends it.
+        # (Only the mode-ending guards: DOP853 at 1e-12 steps over the kinks.)
+        dirs = {"int": [1, 1], "held_hi": [-1], "held_lo": [-1],
+                "slide_hi": [-1, 1, -1], "slide_lo": [1, -1, 1]}[mode]
+        events = []
+        for k, d in enumerate(dirs):
+            ev = (lambda k: lambda tt, yy: guards(tt, yy, mode)[k])(k)
+            ev.terminal = True
+            ev.direction = d
+            events.append(ev)
+        sol = solve_ivp(lambda tt, yy: rhs(tt, yy, mode), (t, stop), y, method="DOP853",
+                        events=events, dense_output=True, rtol=1e-12, atol=1e-14)
+        assert sol.status >= 0, sol.message
+        t1 = sol.t[-1]
+        ts.append((t, t1))
+        ys.append((sol.sol, mode))
+        y = sol.y[:, -1].copy()
+        if mode.startswith("slide"):
+            _, v, _, _, _, _ = parts(t1, y, mode)
+            y[1] = (hi if mode == "slide_hi" else lo) - v
+        # Just past the switch (the event is located to ~1e-14 s).
+        t = t1 + 1e-12 if sol.status == 1 else t1
+        if sol.status == 1:
+            y = sol.sol(min(t, sol.t[-1])) if t <= sol.t[-1] else y
+            if mode.startswith("slide"):
+                _, v, _, _, _, _ = parts(t, y, mode)
+                y[1] = (hi if mode == "slide_hi" else lo) - v
+        new = classify(t, y)
+        if sol.status == 1 and new == mode:
+            # The event root may lie a hair before the crossing, where the
+            # classification still sees the old mode: the guard that fired
+            # decides (sliding ends in holding only when v turns outwards).
+            k = next(k for k, te in enumerate(sol.t_events) if len(te))
+            new = {"slide_hi": ["int", "held_hi", "int"], "slide_lo": ["int", "held_lo", "int"]
+                   }.get(mode, ["int"] * 3)[k]
+        if new.startswith("slide"):
+            _, v, _, _, _, _ = parts(t, y, new)
+            y[1] = (hi if new == "slide_hi" else lo) - v
+        if new != mode:
+            switches.append((t, new))
+        mode = new
+    out = {k: np.empty(len(t_eval)) for k in ("omega", "g", "P_m", "x_i")}
+    for i, te in enumerate(t_eval):
+        j = next(j for j, (a, b) in enumerate(ts) if te <= b + 1e-12)
+        yy = ys[j][0](min(max(te, ts[j][0]), ts[j][1]))
+        m = ys[j][1]
+        _, v, _, _, _, _ = parts(te, yy, m)
+        x_i = (hi if m == "slide_hi" else lo) - v if m.startswith("slide") else yy[1]
+        out["omega"][i], out["g"][i], out["x_i"][i] = yy[0], yy[2], x_i
+        out["P_m"][i] = 3.0 * yy[3] - 2.0 * max(yy[2], 0.0)
+    return out, switches

@@ -79,7 +79,8 @@ def test_both_interfaces_share_the_model_identifier(model_description):
     assert me.providesDirectionalDerivative and cs.providesDirectionalDerivative
     assert me.canGetAndSetFMUstate and me.canSerializeFMUstate
     assert me.canNotUseMemoryManagementFunctions
-    assert model_description.numberOfEventIndicators == 0
+    # The governor's switching functions (docs/model.md §6, D14).
+    assert model_description.numberOfEventIndicators == 6
 
 
 def test_every_derivative_is_declared(model_description, states):
@@ -353,10 +354,14 @@ def test_non_finite_state_is_refused(running, nx, states):
 
 
 def test_event_indicators(running):
-    running.getEventIndicators(array(0), 0)
-    running.fmi2GetEventIndicators(running.component, None, 0)
-    refused(running, lambda: running.getEventIndicators(array(1), 1), "fmi2GetEventIndicators",
-            "ni = 1", "numberOfEventIndicators = 0")
+    z = array(6)
+    running.getEventIndicators(z, 6)
+    assert all(math.isfinite(v) for v in z)
+    refused(running, lambda: running.fmi2GetEventIndicators(running.component, None, 6),
+            "fmi2GetEventIndicators", "null")
+    for ni in (0, 1, 7):
+        refused(running, lambda: running.getEventIndicators(array(max(ni, 1)), ni),
+                "fmi2GetEventIndicators", f"ni = {ni}", "6 event indicators")
 
 
 def test_set_time_not_finite(running):
@@ -423,6 +428,9 @@ def test_model_exchange_default_penstock_follows_the_travelling_wave(fmu_path, t
     me = simulate_fmu(fmu_path, fmi_type="ModelExchange", **common)
     cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
     me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
+    # FMPy also records the governor's state events (D14): keep the grid.
+    on_grid = np.abs(me["time"] / 0.01 - np.round(me["time"] / 0.01)) < 1e-6
+    me = me[on_grid]
     assert len(me) == len(cs)
     for k, bound in [("omega", 1e-3), ("P_m", 5e-3), ("g", 1e-3), ("h", 1e-2)]:
         err = np.max(np.abs(me[k] - cs[k]))
@@ -528,6 +536,9 @@ def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
     cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
     # ME records the input event at 5 s twice (before and after): keep the after.
     me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
+    # FMPy also records the governor's state events (D14): keep the grid.
+    on_grid = np.abs(me["time"] / 0.01 - np.round(me["time"] / 0.01)) < 1e-6
+    me = me[on_grid]
     assert len(me) == len(cs) == round(STOP / DT) + 1
     assert np.allclose(me["time"], cs["time"])
     i5 = int(np.searchsorted(cs["time"], 5.0))

@@ -78,13 +78,6 @@ pub struct GovernorOut<R = f64> {
     pub dg_dt: R,
 }
 
-/// Which limit of the guide vane reference.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Limit {
-    Low,
-    High,
-}
-
 /// The discrete state of the anti-windup rule (docs/model.md §6), whose
 /// switches are located in time, not smoothed.
 ///
@@ -92,25 +85,35 @@ pub enum Limit {
 /// pushing outwards. When u then drifts back towards the limit while the
 /// integrating rule would push it out again, the exact solution slides
 /// along u = limit (Filippov): the integrator runs just fast enough to hold
-/// u there. `Sliding` is that motion, with x_i given algebraically by
+/// u there. `Sliding*` is that motion, with x_i given algebraically by
 /// `limit - v` (v = k_p*e - k_d*w', the part of u without x_i) instead of
 /// switching on and off at every step.
+///
+/// Fieldless, so that every bit of the value is defined: with the limit as
+/// a payload, the optimised comparisons read the payload byte of
+/// `Integrating`, which valgrind memcheck reports as uninitialised.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Windup {
     /// dx_i/dt = k_i*e.
     #[default]
     Integrating,
-    /// dx_i/dt = 0 while u is beyond the limit with e pushing outwards.
-    Held(Limit),
-    /// u = limit; x_i = limit - v, restored in the state at every switch.
-    Sliding(Limit),
+    /// dx_i/dt = 0 while u is below g_min with e pushing downwards.
+    HeldLow,
+    /// dx_i/dt = 0 while u is above g_max with e pushing upwards.
+    HeldHigh,
+    /// u = g_min; x_i = g_min - v, restored in the state at every switch.
+    SlidingLow,
+    /// u = g_max; x_i = g_max - v, restored in the state at every switch.
+    SlidingHigh,
 }
 
 impl GovernorParams {
-    fn limit(&self, l: Limit) -> f64 {
-        match l {
-            Limit::Low => self.g_min,
-            Limit::High => self.g_max,
+    /// The limit that u slides along in mode `m`.
+    fn sliding_limit(&self, m: Windup) -> Option<f64> {
+        match m {
+            Windup::SlidingLow => Some(self.g_min),
+            Windup::SlidingHigh => Some(self.g_max),
+            _ => None,
         }
     }
 }
@@ -128,19 +131,18 @@ pub const GUARDS: usize = 6;
 /// or releasing. `v_dot` is dv/dt along the solution (only read in
 /// `Sliding`). Unused entries are constant.
 pub fn guards(p: &GovernorParams, m: Windup, e: f64, u: f64, v_dot: f64, g: f64) -> [f64; GUARDS] {
-    let g_ref = match m {
-        Windup::Sliding(l) => p.limit(l),
-        _ => u.clamp(p.g_min, p.g_max),
-    };
+    let g_ref = p
+        .sliding_limit(m)
+        .unwrap_or_else(|| u.clamp(p.g_min, p.g_max));
     let rate = (g_ref - g) / p.T_G;
     let (r_hi, r_lo) = (rate - p.g_rate, rate + p.g_rate);
     let high = (u - p.g_max).min(e);
     let low = (p.g_min - u).min(-e);
     match m {
         Windup::Integrating => [high, low, u - p.g_max, u - p.g_min, r_hi, r_lo],
-        Windup::Held(Limit::High) => [high, 1.0, 1.0, 1.0, r_hi, r_lo],
-        Windup::Held(Limit::Low) => [low, 1.0, 1.0, 1.0, r_hi, r_lo],
-        Windup::Sliding(_) => [e, v_dot, v_dot + p.k_i * e, 1.0, r_hi, r_lo],
+        Windup::HeldHigh => [high, 1.0, 1.0, 1.0, r_hi, r_lo],
+        Windup::HeldLow => [low, 1.0, 1.0, 1.0, r_hi, r_lo],
+        Windup::SlidingLow | Windup::SlidingHigh => [e, v_dot, v_dot + p.k_i * e, 1.0, r_hi, r_lo],
     }
 }
 
@@ -152,9 +154,9 @@ pub fn guards(p: &GovernorParams, m: Windup, e: f64, u: f64, v_dot: f64, g: f64)
 pub fn directions(m: Windup) -> [i8; GUARDS] {
     match m {
         Windup::Integrating => [1, 1, 0, 0, 0, 0],
-        Windup::Held(_) => [-1, 0, 0, 0, 0, 0],
-        Windup::Sliding(Limit::High) => [-1, 1, -1, 0, 0, 0],
-        Windup::Sliding(Limit::Low) => [1, -1, 1, 0, 0, 0],
+        Windup::HeldLow | Windup::HeldHigh => [-1, 0, 0, 0, 0, 0],
+        Windup::SlidingHigh => [-1, 1, -1, 0, 0, 0],
+        Windup::SlidingLow => [1, -1, 1, 0, 0, 0],
     }
 }
 
@@ -172,22 +174,16 @@ pub fn crossed(m: Windup, k: usize, before: f64, now: f64) -> bool {
 impl Windup {
     /// The mode as a number, for saved FMU states.
     pub fn code(self) -> u64 {
-        match self {
-            Windup::Integrating => 0,
-            Windup::Held(Limit::Low) => 1,
-            Windup::Held(Limit::High) => 2,
-            Windup::Sliding(Limit::Low) => 3,
-            Windup::Sliding(Limit::High) => 4,
-        }
+        self as u64
     }
     /// Inverse of `code`.
     pub fn from_code(c: u64) -> Option<Windup> {
         [
             Windup::Integrating,
-            Windup::Held(Limit::Low),
-            Windup::Held(Limit::High),
-            Windup::Sliding(Limit::Low),
-            Windup::Sliding(Limit::High),
+            Windup::HeldLow,
+            Windup::HeldHigh,
+            Windup::SlidingLow,
+            Windup::SlidingHigh,
         ]
         .into_iter()
         .find(|m| m.code() == c)
@@ -200,17 +196,17 @@ pub fn classify(p: &GovernorParams, e: f64, u: f64, v_dot: f64) -> Windup {
     let push = v_dot + p.k_i * e; // du/dt with the integrator running
     if e > 0.0 && u >= p.g_max - ON_LIMIT {
         if u > p.g_max + ON_LIMIT || v_dot >= 0.0 {
-            Windup::Held(Limit::High)
+            Windup::HeldHigh
         } else if push > 0.0 {
-            Windup::Sliding(Limit::High)
+            Windup::SlidingHigh
         } else {
             Windup::Integrating
         }
     } else if e < 0.0 && u <= p.g_min + ON_LIMIT {
         if u < p.g_min - ON_LIMIT || v_dot <= 0.0 {
-            Windup::Held(Limit::Low)
+            Windup::HeldLow
         } else if push < 0.0 {
-            Windup::Sliding(Limit::Low)
+            Windup::SlidingLow
         } else {
             Windup::Integrating
         }
@@ -221,10 +217,7 @@ pub fn classify(p: &GovernorParams, e: f64, u: f64, v_dot: f64) -> Windup {
 
 /// x_i that puts u on the limit of a sliding mode, from v = u - x_i.
 pub fn sliding_integrator(p: &GovernorParams, m: Windup, v: f64) -> Option<f64> {
-    match m {
-        Windup::Sliding(l) => Some(p.limit(l) - v),
-        _ => None,
-    }
+    p.sliding_limit(m).map(|l| l - v)
 }
 
 /// e = omega_ref - omega; u = k_p*e + x_i - k_d*w'; g_ref = clamp(u) (the
@@ -243,8 +236,9 @@ pub fn governor<R: Real>(
     let u = e * p.k_p + x_i - w_dot * p.k_d;
     let (g_ref, dx_i_dt) = match mode {
         Windup::Integrating => (u.clamp(p.g_min, p.g_max), e * p.k_i),
-        Windup::Held(_) => (u.clamp(p.g_min, p.g_max), R::cst(0.0)),
-        Windup::Sliding(l) => (R::cst(p.limit(l)), R::cst(0.0)),
+        Windup::HeldLow | Windup::HeldHigh => (u.clamp(p.g_min, p.g_max), R::cst(0.0)),
+        Windup::SlidingLow => (R::cst(p.g_min), R::cst(0.0)),
+        Windup::SlidingHigh => (R::cst(p.g_max), R::cst(0.0)),
     };
     let dg_dt = ((g_ref - g) / p.T_G).clamp(-p.g_rate, p.g_rate);
     GovernorOut {
@@ -290,17 +284,17 @@ mod tests {
     #[test]
     fn rate_limit_and_saturation() {
         let p = GovernorParams::default();
-        let held = Windup::Held(Limit::High);
+        let held = Windup::HeldHigh;
         let o = governor(&p, held, 1.0, 0.5, 0.0, 0.9, 0.2);
         assert_eq!(o.g_ref, 1.0);
         assert_eq!(o.dg_dt, 0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the upper limit with e > 0");
-        let o = governor(&p, Windup::Held(Limit::Low), 1.0, 1.5, 0.0, 0.1, 0.8);
+        let o = governor(&p, Windup::HeldLow, 1.0, 1.5, 0.0, 0.1, 0.8);
         assert_eq!(o.g_ref, 0.0);
         assert_eq!(o.dg_dt, -0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the lower limit with e < 0");
         // Sliding: g_ref on the limit whatever x_i holds, integrator still.
-        let o = governor(&p, Windup::Sliding(Limit::High), 1.0, 0.99, 0.0, 0.3, 0.9);
+        let o = governor(&p, Windup::SlidingHigh, 1.0, 0.99, 0.0, 0.3, 0.9);
         assert_eq!((o.g_ref, o.dx_i_dt), (1.0, 0.0));
         // Saturated high while e < 0 pulls back inwards: the integrator unwinds.
         let o = governor(&p, Windup::Integrating, 1.0, 1.1, 0.0, 1.5, 1.0);
@@ -316,29 +310,41 @@ mod tests {
         assert_eq!(classify(&p, 0.1, 0.5, 0.0), Windup::Integrating);
         assert_eq!(classify(&p, -0.1, hi + 0.1, 0.0), Windup::Integrating);
         // Beyond the limit with e outwards: held, whatever u does.
-        assert_eq!(classify(&p, 0.1, hi + 0.1, -5.0), Windup::Held(Limit::High));
-        assert_eq!(classify(&p, -0.1, lo - 0.1, 5.0), Windup::Held(Limit::Low));
+        assert_eq!(classify(&p, 0.1, hi + 0.1, -5.0), Windup::HeldHigh);
+        assert_eq!(classify(&p, -0.1, lo - 0.1, 5.0), Windup::HeldLow);
         // On the limit: held if u moves outwards by itself, sliding if only
         // the integrator pushes it outwards, integrating if nothing does.
-        assert_eq!(classify(&p, 0.1, hi, 0.01), Windup::Held(Limit::High));
-        assert_eq!(classify(&p, 0.1, hi, -0.01), Windup::Sliding(Limit::High));
+        assert_eq!(classify(&p, 0.1, hi, 0.01), Windup::HeldHigh);
+        assert_eq!(classify(&p, 0.1, hi, -0.01), Windup::SlidingHigh);
         assert_eq!(classify(&p, 0.1, hi, -0.1), Windup::Integrating);
-        assert_eq!(classify(&p, -0.1, lo, 0.01), Windup::Sliding(Limit::Low));
+        assert_eq!(classify(&p, -0.1, lo, 0.01), Windup::SlidingLow);
         assert_eq!(classify(&p, -0.1, lo, 0.1), Windup::Integrating);
-        assert_eq!(
-            sliding_integrator(&p, Windup::Sliding(Limit::High), 0.2),
-            Some(0.8)
-        );
+        assert_eq!(sliding_integrator(&p, Windup::SlidingHigh, 0.2), Some(0.8));
         // Each switching function changes sign where its mode ends.
         let g = guards(&p, Windup::Integrating, 0.1, hi - 0.01, 0.0, 0.9);
         assert!(g[0] < 0.0 && guards(&p, Windup::Integrating, 0.1, hi + 0.01, 0.0, 0.9)[0] > 0.0);
-        let s = Windup::Sliding(Limit::High);
+        let s = Windup::SlidingHigh;
         let a = guards(&p, s, 0.1, hi, -0.001, 0.9);
         let b = guards(&p, s, 0.1, hi, 0.001, 0.9);
         assert!(
             a[1] < 0.0 && b[1] > 0.0,
             "v_dot crossing 0: sliding -> held"
         );
+    }
+
+    #[test]
+    fn mode_codes_are_those_of_saved_states() {
+        let modes = [
+            Windup::Integrating,
+            Windup::HeldLow,
+            Windup::HeldHigh,
+            Windup::SlidingLow,
+            Windup::SlidingHigh,
+        ];
+        for (c, m) in modes.into_iter().enumerate() {
+            assert_eq!((m.code(), Windup::from_code(c as u64)), (c as u64, Some(m)));
+        }
+        assert_eq!(Windup::from_code(5), None);
     }
 
     #[test]

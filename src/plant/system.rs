@@ -455,7 +455,7 @@ impl PlantOde {
         let a = self.evaluate(t, x, None);
         let e = self.inputs_at(t).omega_ref - a.omega;
         let v_dot = match self.windup {
-            Windup::Sliding(_) => self.v_dot(t, x),
+            Windup::SlidingLow | Windup::SlidingHigh => self.v_dot(t, x),
             _ => 0.0,
         };
         governor::guards(&self.p.governor, self.windup, e, a.u, v_dot, x[G].max(0.0))

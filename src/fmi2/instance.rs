@@ -1,251 +1,20 @@
-//! One FMI 2.0 instance, Co-Simulation or Model Exchange: the state machines
-//! and every check the standard defines, in safe Rust. `abi` only converts C arguments and calls
+//! One FMI 2.0 instance, Co-Simulation or Model Exchange: the state
+//! machines of `state_machine` applied, and every check the standard
+//! defines, in safe Rust. `abi` only converts C arguments and calls
 //! these methods. Every refusal logs a message naming the function and the
 //! cause, changes nothing else and puts the instance into the Error state, as
 //! fmi2Error means "this instance cannot go on" (only Reset, SetFMUstate,
 //! FreeInstance and the getters remain).
 
-use std::fmt::{self, Display};
+use std::fmt::Display;
 
-use super::build_shared::{fnv1a64, FNV_BASIS, LOG_CATEGORIES};
+pub use super::logging::LogSink;
+use super::logging::Logging;
 use super::model::{FmuModel, Phase, StepStatus};
-use super::vardef::{Causality, Initial, Kind, VarDef, Variability};
-
-/// The interface an instance was created for (fmi2Instantiate's fmuType).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Interface {
-    ModelExchange,
-    CoSimulation,
-}
-
-impl Display for Interface {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Interface::ModelExchange => "Model Exchange",
-            Interface::CoSimulation => "Co-Simulation",
-        })
-    }
-}
-
-/// The states of the FMI 2.0 state machines that this FMU can reach:
-/// StepComplete and StepFailed only in Co-Simulation (no asynchronous steps,
-/// so no stepInProgress/stepCanceled), EventMode and ContinuousTimeMode only
-/// in Model Exchange, the others in both.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-    Fatal,
-    EventMode,
-    ContinuousTimeMode,
-}
-
-impl State {
-    const ALL: [State; 9] = [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepFailed,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-        State::EventMode,
-        State::ContinuousTimeMode,
-    ];
-
-    /// The serialized form: the position in ALL (the Co-Simulation codes of
-    /// format version 1 are unchanged), plus 0x80 for Model Exchange.
-    fn code(self, interface: Interface) -> u8 {
-        let code = State::ALL.iter().position(|&s| s == self).unwrap_or(0) as u8;
-        match interface {
-            Interface::CoSimulation => code,
-            Interface::ModelExchange => code | 0x80,
-        }
-    }
-
-    fn from_code(code: u8) -> Option<(State, Interface)> {
-        let interface = if code & 0x80 != 0 {
-            Interface::ModelExchange
-        } else {
-            Interface::CoSimulation
-        };
-        let state = State::ALL.get(usize::from(code & 0x7f)).copied()?;
-        // A state of the other interface's machine is corrupt data.
-        reachable(interface, state).then_some((state, interface))
-    }
-}
-
-/// The states of `interface`'s state machine.
-fn reachable(interface: Interface, s: State) -> bool {
-    match s {
-        State::StepComplete | State::StepFailed => interface == Interface::CoSimulation,
-        State::EventMode | State::ContinuousTimeMode => interface == Interface::ModelExchange,
-        _ => true,
-    }
-}
-
-/// fmi2Status, with the standard's numeric codes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-/// The functions that take an instance, for messages and the state table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Func {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetDerivatives,
-    GetNominalsOfContinuousStates,
-}
-
-impl Display for Func {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "fmi2{self:?}")
-    }
-}
-
-/// The standard's tables of which function may be called in which state
-/// (FMI 2.0.4, sections 3.2.3 for Model Exchange and 4.2.4 for
-/// Co-Simulation), the one place these rules live. A function of one
-/// interface is never allowed in an instance of the other.
-pub fn allowed(f: Func, i: Interface, s: State) -> bool {
-    use Func::*;
-    use State::*;
-    let me = i == Interface::ModelExchange;
-    let cs = i == Interface::CoSimulation;
-    match f {
-        // Releasing memory is always possible, even after fmi2Fatal.
-        FreeInstance => true,
-        SetDebugLogging
-        | Reset
-        | GetFMUstate
-        | SetFMUstate
-        | FreeFMUstate
-        | SerializedFMUstateSize
-        | SerializeFMUstate
-        | DeSerializeFMUstate => s != Fatal,
-        SetupExperiment | EnterInitializationMode => s == Instantiated,
-        ExitInitializationMode => s == InitializationMode,
-        Terminate => matches!(
-            s,
-            StepComplete | StepFailed | EventMode | ContinuousTimeMode
-        ),
-        GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => {
-            !matches!(s, Instantiated | Fatal)
-        }
-        SetReal => matches!(
-            s,
-            Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
-        ),
-        SetInteger | SetBoolean | SetString => {
-            matches!(
-                s,
-                Instantiated | InitializationMode | StepComplete | EventMode
-            )
-        }
-        // Co-Simulation only.
-        SetRealInputDerivatives => {
-            cs && matches!(s, Instantiated | InitializationMode | StepComplete)
-        }
-        GetRealOutputDerivatives => {
-            cs && matches!(s, StepComplete | StepFailed | Terminated | Error)
-        }
-        DoStep => cs && s == StepComplete,
-        // Only while an asynchronous step is pending, which never happens here.
-        CancelStep => false,
-        GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
-            cs && matches!(s, StepComplete | StepFailed | Terminated)
-        }
-        // Model Exchange only.
-        EnterEventMode | SetTime => me && matches!(s, EventMode | ContinuousTimeMode),
-        NewDiscreteStates | EnterContinuousTimeMode => me && s == EventMode,
-        CompletedIntegratorStep | SetContinuousStates => me && s == ContinuousTimeMode,
-        GetEventIndicators | GetContinuousStates => {
-            me && matches!(
-                s,
-                InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
-            )
-        }
-        GetDerivatives => me && matches!(s, EventMode | ContinuousTimeMode | Terminated | Error),
-        GetNominalsOfContinuousStates => {
-            me && matches!(
-                s,
-                Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
-            )
-        }
-    }
-}
-
-/// May the host set `v` in state `s`? (FMI 2.0 section 3.2.3 footnotes 1-4
-/// and section 4.2.4 footnotes 1-3.) In Continuous-Time Mode only continuous
-/// inputs; tunable parameters between steps and in Event Mode.
-fn settable(v: &VarDef, s: State) -> bool {
-    match v.causality {
-        Causality::Input => {
-            s != State::ContinuousTimeMode || v.variability == Variability::Continuous
-        }
-        Causality::Parameter if v.initial == Some(Initial::Exact) => match s {
-            State::Instantiated | State::InitializationMode => true,
-            State::StepComplete | State::EventMode => v.variability == Variability::Tunable,
-            _ => false,
-        },
-        _ => false,
-    }
-}
-
-/// Setup before fmi2ExitInitializationMode, Stepping after.
-fn phase(s: State) -> Phase {
-    match s {
-        State::Instantiated | State::InitializationMode => Phase::Setup,
-        _ => Phase::Stepping,
-    }
-}
+use super::snapshot::{deserialize, serialize};
+use super::state_machine::{allowed, phase, settable};
+pub use super::state_machine::{Func, Interface, State, Status};
+use super::vardef::{Causality, Kind, VarDef, Variability};
 
 /// fmi2EventInfo of fmi2NewDiscreteStates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -292,58 +61,15 @@ impl Scalar for i32 {
     }
 }
 
-/// Where log messages go: the host's logger callback (see `abi`).
-pub trait LogSink {
-    fn log(&self, status: Status, category: &str, message: &str);
-}
-
-/// What the host asked to see; Warning and worse are always reported.
-struct Logging {
-    sink: Box<dyn LogSink>,
-    debug: bool,
-    /// Parallel to LOG_CATEGORIES.
-    enabled: Vec<bool>,
-}
-
-impl Logging {
-    fn new(sink: Box<dyn LogSink>, debug: bool) -> Self {
-        Logging {
-            sink,
-            debug,
-            enabled: vec![true; LOG_CATEGORIES.len()],
-        }
-    }
-
-    fn category_on(&self, name: &str) -> bool {
-        LOG_CATEGORIES
-            .iter()
-            .zip(&self.enabled)
-            .any(|((n, _), &on)| on && (*n == name || *n == "logAll"))
-    }
-
-    fn log(&self, status: Status, message: &str) {
-        let category = match status {
-            Status::Ok => "logEvents",
-            Status::Warning => "logStatusWarning",
-            Status::Discard => "logStatusDiscard",
-            Status::Error => "logStatusError",
-            Status::Fatal => "logStatusFatal",
-        };
-        if status >= Status::Warning || (self.debug && self.category_on(category)) {
-            self.sink.log(status, category, message);
-        }
-    }
-}
-
 /// The part of an instance that an FMU state captures and fmi2Reset renews
 /// (the interface only to refuse a state of the other interface).
 #[derive(Clone)]
 pub struct Sim<M> {
-    model: M,
-    interface: Interface,
-    state: State,
-    time: f64,
-    stop_time: Option<f64>,
+    pub(super) model: M,
+    pub(super) interface: Interface,
+    pub(super) state: State,
+    pub(super) time: f64,
+    pub(super) stop_time: Option<f64>,
 }
 
 impl<M: FmuModel> Sim<M> {
@@ -503,22 +229,10 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.enter(f) {
             return s;
         }
-        if let Some(bad) = categories
-            .iter()
-            .find(|c| !LOG_CATEGORIES.iter().any(|(n, _)| n == *c))
-        {
-            let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-            return self.fail(
-                f,
-                format_args!("unknown log category {bad:?}; known: {known:?}"),
-            );
+        match self.logging.set(on, categories) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail(f, e),
         }
-        self.logging.debug = on;
-        self.logging.enabled = LOG_CATEGORIES
-            .iter()
-            .map(|(n, _)| categories.is_empty() || categories.contains(n))
-            .collect();
-        Status::Ok
     }
 
     pub fn setup_experiment(
@@ -619,8 +333,7 @@ impl<M: FmuModel> Instance<M> {
         }
         self.sim = Sim::new(self.sim.interface);
         self.states_at_event = None;
-        self.logging.debug = self.debug_at_instantiation;
-        self.logging.enabled = vec![true; LOG_CATEGORIES.len()];
+        self.logging.reset(self.debug_at_instantiation);
         Status::Ok
     }
 
@@ -1243,195 +956,5 @@ impl<M: FmuModel> Instance<M> {
         self.enter(f)?;
         deserialize(bytes)
             .map_err(|e| self.fail(f, format_args!("refused {} bytes: {e}", bytes.len())))
-    }
-}
-
-// ---------------------------------------------------------------------------
-// Serialized FMU state, by value:
-// magic, version, GUID, state code, time, stop time, model bytes, checksum.
-
-const MAGIC: &[u8; 8] = b"VSHPSTAT";
-/// Raised whenever the form of the bytes changes (2: the model bytes may
-/// carry more of the model's state), so an older state is refused, not misread.
-const VERSION: u32 = 2;
-
-fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
-    let mut out = Vec::new();
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&VERSION.to_le_bytes());
-    out.extend_from_slice(&(M::GUID.len() as u32).to_le_bytes());
-    out.extend_from_slice(M::GUID.as_bytes());
-    out.push(sim.state.code(sim.interface));
-    out.extend_from_slice(&sim.time.to_le_bytes());
-    out.push(u8::from(sim.stop_time.is_some()));
-    out.extend_from_slice(&sim.stop_time.unwrap_or(0.0).to_le_bytes());
-    let mut model = Vec::new();
-    sim.model.serialize(&mut model);
-    out.extend_from_slice(&(model.len() as u64).to_le_bytes());
-    out.extend_from_slice(&model);
-    let checksum = fnv1a64(FNV_BASIS, &out);
-    out.extend_from_slice(&checksum.to_le_bytes());
-    out
-}
-
-/// Reads fields front to back; running short is an error, not a panic.
-struct Reader<'a>(&'a [u8]);
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        if self.0.len() < n {
-            return Err("truncated".into());
-        }
-        let (head, tail) = self.0.split_at(n);
-        self.0 = tail;
-        Ok(head)
-    }
-
-    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
-        let mut a = [0; N];
-        a.copy_from_slice(self.take(N)?);
-        Ok(a)
-    }
-
-    fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.array::<1>()?[0])
-    }
-
-    fn u32(&mut self) -> Result<u32, String> {
-        self.array().map(u32::from_le_bytes)
-    }
-
-    fn f64(&mut self) -> Result<f64, String> {
-        self.array().map(f64::from_le_bytes)
-    }
-}
-
-fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Sim<M>, String> {
-    if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
-        return Err("not a serialized state of this FMU (wrong magic bytes)".into());
-    }
-    let (body, checksum) = bytes.split_at(bytes.len().saturating_sub(8).max(MAGIC.len()));
-    let mut r = Reader(&body[MAGIC.len()..]);
-    let version = r.u32()?;
-    if version != VERSION {
-        return Err(format!(
-            "format version {version}, this FMU reads version {VERSION}"
-        ));
-    }
-    if checksum.len() != 8 || fnv1a64(FNV_BASIS, body).to_le_bytes() != checksum {
-        return Err("checksum mismatch (corrupted or truncated)".into());
-    }
-    let guid_len = r.u32()? as usize;
-    let guid = r.take(guid_len)?;
-    if guid != M::GUID.as_bytes() {
-        return Err(format!(
-            "state of another FMU (GUID {}), this is {}",
-            String::from_utf8_lossy(guid),
-            M::GUID
-        ));
-    }
-    let (state, interface) = State::from_code(r.u8()?).ok_or("unknown state code")?;
-    let time = r.f64()?;
-    let stop_time = match r.u8()? {
-        0 => {
-            r.f64()?;
-            None
-        }
-        1 => Some(r.f64()?),
-        _ => return Err("bad stop-time flag".into()),
-    };
-    let model_len = u64::from_le_bytes(r.array()?);
-    let model_bytes = r.take(usize::try_from(model_len).map_err(|_| "model length too large")?)?;
-    if !r.0.is_empty() {
-        return Err(format!("{} bytes after the model data", r.0.len()));
-    }
-    if !time.is_finite() {
-        return Err("time is not finite".into());
-    }
-    let model = M::deserialize(model_bytes).map_err(|e| format!("model data: {e}"))?;
-    Ok(Sim {
-        model,
-        interface,
-        state,
-        time,
-        stop_time,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const CS_ONLY: &[Func] = &[
-        Func::DoStep,
-        Func::SetRealInputDerivatives,
-        Func::GetRealOutputDerivatives,
-        Func::GetStatus,
-        Func::GetRealStatus,
-        Func::GetIntegerStatus,
-        Func::GetBooleanStatus,
-        Func::GetStringStatus,
-    ];
-    const ME_ONLY: &[Func] = &[
-        Func::EnterEventMode,
-        Func::NewDiscreteStates,
-        Func::EnterContinuousTimeMode,
-        Func::CompletedIntegratorStep,
-        Func::SetTime,
-        Func::SetContinuousStates,
-        Func::GetEventIndicators,
-        Func::GetContinuousStates,
-        Func::GetDerivatives,
-        Func::GetNominalsOfContinuousStates,
-    ];
-
-    #[test]
-    fn functions_of_one_interface_are_never_allowed_in_the_other() {
-        for &s in &State::ALL {
-            for &f in CS_ONLY {
-                assert!(!allowed(f, Interface::ModelExchange, s), "{f} in ME {s:?}");
-            }
-            for &f in ME_ONLY {
-                assert!(!allowed(f, Interface::CoSimulation, s), "{f} in CS {s:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn model_exchange_transitions() {
-        use Func::*;
-        use State::*;
-        let me = |f, s| allowed(f, Interface::ModelExchange, s);
-        assert!(me(EnterEventMode, ContinuousTimeMode) && me(EnterEventMode, EventMode));
-        assert!(me(NewDiscreteStates, EventMode) && !me(NewDiscreteStates, ContinuousTimeMode));
-        assert!(me(EnterContinuousTimeMode, EventMode));
-        assert!(!me(EnterContinuousTimeMode, ContinuousTimeMode));
-        assert!(me(CompletedIntegratorStep, ContinuousTimeMode));
-        assert!(!me(CompletedIntegratorStep, EventMode));
-        assert!(me(SetContinuousStates, ContinuousTimeMode) && !me(SetContinuousStates, EventMode));
-        assert!(!me(GetDerivatives, InitializationMode) && me(GetDerivatives, Terminated));
-        assert!(me(GetContinuousStates, InitializationMode));
-        assert!(me(GetNominalsOfContinuousStates, Instantiated));
-        assert!(me(Terminate, EventMode) && me(Terminate, ContinuousTimeMode));
-        assert!(me(SetReal, ContinuousTimeMode) && !me(SetInteger, ContinuousTimeMode));
-        assert!(me(GetDirectionalDerivative, ContinuousTimeMode));
-        assert!(!me(GetDirectionalDerivative, Instantiated));
-    }
-
-    #[test]
-    fn state_codes_round_trip_and_keep_the_co_simulation_codes() {
-        for &s in &State::ALL {
-            for i in [Interface::CoSimulation, Interface::ModelExchange] {
-                let decoded = State::from_code(s.code(i));
-                assert_eq!(decoded, reachable(i, s).then_some((s, i)), "{s:?} {i}");
-            }
-        }
-        assert_eq!(State::StepComplete.code(Interface::CoSimulation), 2);
-        assert_eq!(
-            State::from_code(0x80 | 2),
-            None,
-            "StepComplete is not a ME state"
-        );
-        assert_eq!(State::from_code(7), None, "EventMode is not a CS state");
     }
 }

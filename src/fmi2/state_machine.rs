@@ -1,0 +1,322 @@
+//! The FMI 2.0 state machines of both interfaces: their states, the
+//! functions, and the standard's tables of which function may be called in
+//! which state. The one place these rules live; `instance` applies them.
+
+use std::fmt::{self, Display};
+
+use super::model::Phase;
+use super::vardef::{Causality, Initial, VarDef, Variability};
+
+/// The interface an instance was created for (fmi2Instantiate's fmuType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+impl Display for Interface {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Interface::ModelExchange => "Model Exchange",
+            Interface::CoSimulation => "Co-Simulation",
+        })
+    }
+}
+
+/// The states of the FMI 2.0 state machines that this FMU can reach:
+/// StepComplete and StepFailed only in Co-Simulation (no asynchronous steps,
+/// so no stepInProgress/stepCanceled), EventMode and ContinuousTimeMode only
+/// in Model Exchange, the others in both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+    EventMode,
+    ContinuousTimeMode,
+}
+
+impl State {
+    pub(super) const ALL: [State; 9] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::StepFailed,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+        State::EventMode,
+        State::ContinuousTimeMode,
+    ];
+
+    /// The serialized form: the position in ALL (the Co-Simulation codes of
+    /// format version 1 are unchanged), plus 0x80 for Model Exchange.
+    pub(super) fn code(self, interface: Interface) -> u8 {
+        let code = State::ALL.iter().position(|&s| s == self).unwrap_or(0) as u8;
+        match interface {
+            Interface::CoSimulation => code,
+            Interface::ModelExchange => code | 0x80,
+        }
+    }
+
+    pub(super) fn from_code(code: u8) -> Option<(State, Interface)> {
+        let interface = if code & 0x80 != 0 {
+            Interface::ModelExchange
+        } else {
+            Interface::CoSimulation
+        };
+        let state = State::ALL.get(usize::from(code & 0x7f)).copied()?;
+        // A state of the other interface's machine is corrupt data.
+        reachable(interface, state).then_some((state, interface))
+    }
+}
+
+/// The states of `interface`'s state machine.
+fn reachable(interface: Interface, s: State) -> bool {
+    match s {
+        State::StepComplete | State::StepFailed => interface == Interface::CoSimulation,
+        State::EventMode | State::ContinuousTimeMode => interface == Interface::ModelExchange,
+        _ => true,
+    }
+}
+
+/// fmi2Status, with the standard's numeric codes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// The functions that take an instance, for messages and the state table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
+}
+
+impl Display for Func {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "fmi2{self:?}")
+    }
+}
+
+/// The standard's tables of which function may be called in which state
+/// (FMI 2.0.4, sections 3.2.3 for Model Exchange and 4.2.4 for
+/// Co-Simulation), the one place these rules live. A function of one
+/// interface is never allowed in an instance of the other.
+pub fn allowed(f: Func, i: Interface, s: State) -> bool {
+    use Func::*;
+    use State::*;
+    let me = i == Interface::ModelExchange;
+    let cs = i == Interface::CoSimulation;
+    match f {
+        // Releasing memory is always possible, even after fmi2Fatal.
+        FreeInstance => true,
+        SetDebugLogging
+        | Reset
+        | GetFMUstate
+        | SetFMUstate
+        | FreeFMUstate
+        | SerializedFMUstateSize
+        | SerializeFMUstate
+        | DeSerializeFMUstate => s != Fatal,
+        SetupExperiment | EnterInitializationMode => s == Instantiated,
+        ExitInitializationMode => s == InitializationMode,
+        Terminate => matches!(
+            s,
+            StepComplete | StepFailed | EventMode | ContinuousTimeMode
+        ),
+        GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => {
+            !matches!(s, Instantiated | Fatal)
+        }
+        SetReal => matches!(
+            s,
+            Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+        ),
+        SetInteger | SetBoolean | SetString => {
+            matches!(
+                s,
+                Instantiated | InitializationMode | StepComplete | EventMode
+            )
+        }
+        // Co-Simulation only.
+        SetRealInputDerivatives => {
+            cs && matches!(s, Instantiated | InitializationMode | StepComplete)
+        }
+        GetRealOutputDerivatives => {
+            cs && matches!(s, StepComplete | StepFailed | Terminated | Error)
+        }
+        DoStep => cs && s == StepComplete,
+        // Only while an asynchronous step is pending, which never happens here.
+        CancelStep => false,
+        GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
+            cs && matches!(s, StepComplete | StepFailed | Terminated)
+        }
+        // Model Exchange only.
+        EnterEventMode | SetTime => me && matches!(s, EventMode | ContinuousTimeMode),
+        NewDiscreteStates | EnterContinuousTimeMode => me && s == EventMode,
+        CompletedIntegratorStep | SetContinuousStates => me && s == ContinuousTimeMode,
+        GetEventIndicators | GetContinuousStates => {
+            me && matches!(
+                s,
+                InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+            )
+        }
+        GetDerivatives => me && matches!(s, EventMode | ContinuousTimeMode | Terminated | Error),
+        GetNominalsOfContinuousStates => {
+            me && matches!(
+                s,
+                Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
+            )
+        }
+    }
+}
+
+/// May the host set `v` in state `s`? (FMI 2.0 section 3.2.3 footnotes 1-4
+/// and section 4.2.4 footnotes 1-3.) In Continuous-Time Mode only continuous
+/// inputs; tunable parameters between steps and in Event Mode.
+pub(super) fn settable(v: &VarDef, s: State) -> bool {
+    match v.causality {
+        Causality::Input => {
+            s != State::ContinuousTimeMode || v.variability == Variability::Continuous
+        }
+        Causality::Parameter if v.initial == Some(Initial::Exact) => match s {
+            State::Instantiated | State::InitializationMode => true,
+            State::StepComplete | State::EventMode => v.variability == Variability::Tunable,
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+/// Setup before fmi2ExitInitializationMode, Stepping after.
+pub(super) fn phase(s: State) -> Phase {
+    match s {
+        State::Instantiated | State::InitializationMode => Phase::Setup,
+        _ => Phase::Stepping,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CS_ONLY: &[Func] = &[
+        Func::DoStep,
+        Func::SetRealInputDerivatives,
+        Func::GetRealOutputDerivatives,
+        Func::GetStatus,
+        Func::GetRealStatus,
+        Func::GetIntegerStatus,
+        Func::GetBooleanStatus,
+        Func::GetStringStatus,
+    ];
+    const ME_ONLY: &[Func] = &[
+        Func::EnterEventMode,
+        Func::NewDiscreteStates,
+        Func::EnterContinuousTimeMode,
+        Func::CompletedIntegratorStep,
+        Func::SetTime,
+        Func::SetContinuousStates,
+        Func::GetEventIndicators,
+        Func::GetContinuousStates,
+        Func::GetDerivatives,
+        Func::GetNominalsOfContinuousStates,
+    ];
+
+    #[test]
+    fn functions_of_one_interface_are_never_allowed_in_the_other() {
+        for &s in &State::ALL {
+            for &f in CS_ONLY {
+                assert!(!allowed(f, Interface::ModelExchange, s), "{f} in ME {s:?}");
+            }
+            for &f in ME_ONLY {
+                assert!(!allowed(f, Interface::CoSimulation, s), "{f} in CS {s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn model_exchange_transitions() {
+        use Func::*;
+        use State::*;
+        let me = |f, s| allowed(f, Interface::ModelExchange, s);
+        assert!(me(EnterEventMode, ContinuousTimeMode) && me(EnterEventMode, EventMode));
+        assert!(me(NewDiscreteStates, EventMode) && !me(NewDiscreteStates, ContinuousTimeMode));
+        assert!(me(EnterContinuousTimeMode, EventMode));
+        assert!(!me(EnterContinuousTimeMode, ContinuousTimeMode));
+        assert!(me(CompletedIntegratorStep, ContinuousTimeMode));
+        assert!(!me(CompletedIntegratorStep, EventMode));
+        assert!(me(SetContinuousStates, ContinuousTimeMode) && !me(SetContinuousStates, EventMode));
+        assert!(!me(GetDerivatives, InitializationMode) && me(GetDerivatives, Terminated));
+        assert!(me(GetContinuousStates, InitializationMode));
+        assert!(me(GetNominalsOfContinuousStates, Instantiated));
+        assert!(me(Terminate, EventMode) && me(Terminate, ContinuousTimeMode));
+        assert!(me(SetReal, ContinuousTimeMode) && !me(SetInteger, ContinuousTimeMode));
+        assert!(me(GetDirectionalDerivative, ContinuousTimeMode));
+        assert!(!me(GetDirectionalDerivative, Instantiated));
+    }
+
+    #[test]
+    fn state_codes_round_trip_and_keep_the_co_simulation_codes() {
+        for &s in &State::ALL {
+            for i in [Interface::CoSimulation, Interface::ModelExchange] {
+                let decoded = State::from_code(s.code(i));
+                assert_eq!(decoded, reachable(i, s).then_some((s, i)), "{s:?} {i}");
+            }
+        }
+        assert_eq!(State::StepComplete.code(Interface::CoSimulation), 2);
+        assert_eq!(
+            State::from_code(0x80 | 2),
+            None,
+            "StepComplete is not a ME state"
+        );
+        assert_eq!(State::from_code(7), None, "EventMode is not a CS state");
+    }
+}

@@ -1196,3 +1196,28 @@ fn truncated_and_flipped_states_are_refused() {
     g.free_state(st);
     let _ = g.messages();
 }
+
+/// No genuine FMU state is in Fatal (fmi2GetFMUstate is refused there), and
+/// an instance set to one could no longer free its states: found by
+/// `deserialize_state` (fuzz/corpus/deserialize_state/regress-fatal-state-code).
+#[test]
+fn state_in_the_fatal_state_is_refused() {
+    let mut f = Fmu::started(&[]);
+    let mut t = 0.0;
+    f.run(&mut t, 5);
+    let s = f.get_state();
+    let mut bytes = f.serialize(&s);
+    f.free_state(s);
+    let guid = <Model as FmuModel>::GUID.len();
+    let code = 8 + 4 + 4 + guid;
+    assert_eq!(bytes[code], 2, "layout: the StepComplete code after the GUID");
+    bytes[code] = 6;
+    fix_checksum(&mut bytes);
+    let mut g = Fmu::new();
+    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
+    assert!(
+        g.last_message().contains("unknown state code"),
+        "{}",
+        g.last_message()
+    );
+}

@@ -58,11 +58,17 @@ fuzz_target!(|data: &[u8]| {
                     fmi2SerializeFMUstate(c, st, again.as_mut_ptr(), size)
                 );
             }
+            // A work budget: a mutated state can be far from any equilibrium,
+            // and its transient then takes the integrator many tiny steps per
+            // simulated second (one such state needed 0.45 s per 0.05 s in a
+            // release build, over libFuzzer's timeout under ASan). Short
+            // steps still run the restored state through the solver.
+            const STEP: f64 = 0.005;
             let mut t = f64::NAN;
             if fmi2GetRealStatus(c, 2, &mut t) == OK {
                 for _ in 0..4 {
-                    match call!("fmi2DoStep", fmi2DoStep(c, t, 0.05, 1)) {
-                        OK => t += 0.05,
+                    match call!("fmi2DoStep", fmi2DoStep(c, t, STEP, 1)) {
+                        OK => t += STEP,
                         _ => break,
                     }
                     check_reals_finite(c, "stepping a deserialized state");

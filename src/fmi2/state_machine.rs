@@ -70,8 +70,10 @@ impl State {
             Interface::CoSimulation
         };
         let state = State::ALL.get(usize::from(code & 0x7f)).copied()?;
-        // A state of the other interface's machine is corrupt data.
-        reachable(interface, state).then_some((state, interface))
+        // A state of the other interface's machine is corrupt data, and so
+        // is Fatal: fmi2GetFMUstate is refused there, and an instance set to
+        // it could no longer free its FMU states.
+        (reachable(interface, state) && state != State::Fatal).then_some((state, interface))
     }
 }
 
@@ -308,7 +310,8 @@ mod tests {
         for &s in &State::ALL {
             for i in [Interface::CoSimulation, Interface::ModelExchange] {
                 let decoded = State::from_code(s.code(i));
-                assert_eq!(decoded, reachable(i, s).then_some((s, i)), "{s:?} {i}");
+                let valid = reachable(i, s) && s != State::Fatal;
+                assert_eq!(decoded, valid.then_some((s, i)), "{s:?} {i}");
             }
         }
         assert_eq!(State::StepComplete.code(Interface::CoSimulation), 2);

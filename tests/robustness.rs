@@ -1210,13 +1210,48 @@ fn state_in_the_fatal_state_is_refused() {
     f.free_state(s);
     let guid = <Model as FmuModel>::GUID.len();
     let code = 8 + 4 + 4 + guid;
-    assert_eq!(bytes[code], 2, "layout: the StepComplete code after the GUID");
+    assert_eq!(
+        bytes[code], 2,
+        "layout: the StepComplete code after the GUID"
+    );
     bytes[code] = 6;
     fix_checksum(&mut bytes);
     let mut g = Fmu::new();
     assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
     assert!(
         g.last_message().contains("unknown state code"),
+        "{}",
+        g.last_message()
+    );
+}
+
+/// An input's value and ramp, each finite, that overflow together at the
+/// plant's time: refused (found by `deserialize_state`,
+/// fuzz/corpus/deserialize_state/regress-input-ramp-overflow).
+#[test]
+fn state_whose_input_ramp_overflows_is_refused() {
+    let mut f = Fmu::started(&[]);
+    let mut t = 0.0;
+    f.run(&mut t, 5);
+    let s = f.get_state();
+    let mut bytes = f.serialize(&s);
+    f.free_state(s);
+    // The model's bytes end with the rates, then the anchors, of
+    // (P_g, omega_ref, omega_shaft); the checksum follows.
+    let ramps = bytes.len() - 8 - 48;
+    let put = |b: &mut Vec<u8>, k: usize, x: f64| b[k..k + 8].copy_from_slice(&x.to_le_bytes());
+    let anchor = f64::from_le_bytes(bytes[ramps + 40..ramps + 48].try_into().unwrap());
+    assert!(
+        anchor.abs() <= t + 1e-9,
+        "layout: omega_shaft's anchor is a time, {anchor}"
+    );
+    put(&mut bytes, ramps + 16, 1e308);
+    put(&mut bytes, ramps + 40, -1e10);
+    fix_checksum(&mut bytes);
+    let mut g = Fmu::new();
+    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
+    assert!(
+        g.last_message().contains("input omega_shaft = inf"),
         "{}",
         g.last_message()
     );

@@ -807,6 +807,15 @@ impl FmuModel for Hydro {
             }
         }
         r.finish()?;
+        // Each finite on its own, a value and a ramp can still overflow.
+        let t = h.now();
+        if let Some(i) = (0..INPUTS.len()).find(|&i| !h.input_at(i, t).is_finite()) {
+            return Err(format!(
+                "serialized state gives input {} = {} at t = {t} s on its ramp: not finite",
+                VARIABLES[INPUTS[i] as usize].name,
+                h.input_at(i, t)
+            ));
+        }
         h.push_inputs();
         // Finite but absurd values (a flow of 1e190, a far input ramp) would
         // put NaN into the outputs: not a state this plant can be in.

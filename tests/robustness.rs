@@ -1256,3 +1256,39 @@ fn state_whose_input_ramp_overflows_is_refused() {
         g.last_message()
     );
 }
+
+/// A tolerance below 1e-14 is raised to it (the integrator cannot meet a
+/// tighter one, and its steps would shrink towards rounding), and a state
+/// holding one is refused (found by `deserialize_state`: 5e-26 made each
+/// 5 ms step take seconds; fuzz/corpus/deserialize_state/regress-tiny-tolerance).
+#[test]
+fn tolerance_below_its_floor_is_raised_and_refused_in_a_state() {
+    let run = |tol: f64| {
+        let mut f = Fmu::new();
+        assert_eq!(unsafe { fmi2SetupExperiment(f.c, 1, tol, 0.0, 0, 0.0) }, OK);
+        assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, OK);
+        assert_eq!(f.set(Var::P_g as u32, 0.5), OK);
+        assert_eq!(f.exit(), OK);
+        let mut t = 0.0;
+        f.run(&mut t, 20);
+        (f.get(&outputs_vrs()), f)
+    };
+    let (floor, _) = run(1e-14);
+    let (below, mut f) = run(1e-30);
+    assert_eq!(below, floor, "1e-30 runs as 1e-14");
+    let s = f.get_state();
+    let mut bytes = f.serialize(&s);
+    f.free_state(s);
+    let at = 8 + 4 + 4 + <Model as FmuModel>::GUID.len() + 1 + 8 + 1 + 8 + 8 + 8 * VARIABLES.len();
+    let tol = f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
+    assert_eq!(tol, 1e-14, "layout: the tolerance after the values");
+    bytes[at..at + 8].copy_from_slice(&5e-26f64.to_le_bytes());
+    fix_checksum(&mut bytes);
+    let mut g = Fmu::new();
+    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
+    assert!(
+        g.last_message().contains("tolerance 5e-26"),
+        "{}",
+        g.last_message()
+    );
+}

@@ -31,6 +31,11 @@ const N: usize = VARIABLES.len();
 /// Default relative tolerance when the host gives none (docs/model.md §7).
 const DEFAULT_TOLERANCE: f64 = 1e-6;
 
+/// Tighter tolerances are raised to this one (about 50 machine epsilons):
+/// the integrator cannot meet them, and its steps would shrink towards
+/// rounding, making every run crawl.
+const MIN_TOLERANCE: f64 = 1e-14;
+
 /// The inputs, in the order of `Ramps`.
 const INPUTS: [Var; 3] = [Var::P_g, Var::omega_ref, Var::omega_shaft];
 
@@ -457,7 +462,7 @@ impl FmuModel for Hydro {
     fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) {
         self.tolerance = tolerance
             .filter(|t| *t > 0.0 && t.is_finite())
-            .unwrap_or(DEFAULT_TOLERANCE);
+            .map_or(DEFAULT_TOLERANCE, |t| t.max(MIN_TOLERANCE));
         self.start_time = start_time;
         self.sim = None;
         self.cache = None;
@@ -729,6 +734,12 @@ impl FmuModel for Hydro {
             }
         }
         h.tolerance = r.f64()?;
+        if !(h.tolerance >= MIN_TOLERANCE && h.tolerance.is_finite()) {
+            return Err(format!(
+                "serialized state holds tolerance {:e}, outside [{MIN_TOLERANCE:e}, inf)",
+                h.tolerance
+            ));
+        }
         h.start_time = r.f64()?;
         h.model_exchange = match r.u64()? {
             0 => false,

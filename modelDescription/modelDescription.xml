@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{60d32f27-c3e0-2127-2a42-130e96ffa50e}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{e096fc38-25fe-58a0-ff87-8dbf9a1e9870}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -403,6 +403,9 @@
     </ScalarVariable>
     <ScalarVariable name="omega_set" valueReference="117" description="Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2" causality="output" initial="calculated">
       <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="opening_qs" valueReference="118" description="Opening below which the turbine flow&apos;s time constant is bounded (docs/model.md D9); raised to max_step/T_w with RK4" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="1e-6" max="0.1" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

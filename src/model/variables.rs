@@ -328,4 +328,6 @@ variables! {
     omega_ref_rate => tunable(0.01, 1e-6, 10.0, "1/s", "Rate limit of the best-efficiency speed reference (speed_reference = 2)");
     omega_best => output("1", "Speed of best efficiency of the steady state at the present P_g and h_0 (pu of n_R)");
     omega_set => output("1", "Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2");
+    // Closed guide vanes (docs/model.md §4.5, D9); last, so that no value reference moves.
+    opening_qs => fixed(1e-3, 1e-6, 0.1, "1", "Opening below which the turbine flow's time constant is bounded (docs/model.md D9); raised to max_step/T_w with RK4");
 }

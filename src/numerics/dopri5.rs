@@ -72,7 +72,8 @@ const FAC_MAX: f64 = 10.0;
 pub struct Dopri5 {
     dim: usize,
     rtol: f64,
-    atol: f64,
+    /// Absolute tolerance of each component.
+    atol: Vec<f64>,
     h_max: f64,
     h_next: f64,
     /// Stages k1..k7, `dim` each.
@@ -92,7 +93,7 @@ impl Dopri5 {
         Self {
             dim,
             rtol,
-            atol,
+            atol: vec![atol; dim],
             h_max,
             h_next: 0.0,
             k: vec![0.0; 7 * dim],
@@ -100,6 +101,12 @@ impl Dopri5 {
             rcont: vec![0.0; 4 * dim],
             x_cut: vec![0.0; dim],
         }
+    }
+
+    /// A component whose values may be far below 1 while they matter (a
+    /// flow that vanishes, say) gets its own, smaller absolute tolerance.
+    pub fn set_atol(&mut self, i: usize, atol: f64) {
+        self.atol[i] = atol;
     }
 
     /// Step size the next `advance` call starts with (0 if none yet).
@@ -122,11 +129,12 @@ impl Dopri5 {
         let n = self.dim;
         let (f0, rest) = self.k.split_at_mut(n);
         let f1 = &mut rest[..n];
-        let sk = |xi: f64| self.atol + self.rtol * xi.abs();
+        let (atol, rtol) = (&self.atol, self.rtol);
+        let sk = |i: usize, xi: f64| atol[i] + rtol * xi.abs();
         let (mut dnf, mut dny) = (0.0, 0.0);
-        for (&xi, &fi) in x.iter().zip(f0.iter()) {
-            dnf += (fi / sk(xi)).powi(2);
-            dny += (xi / sk(xi)).powi(2);
+        for (i, (&xi, &fi)) in x.iter().zip(f0.iter()).enumerate() {
+            dnf += (fi / sk(i, xi)).powi(2);
+            dny += (xi / sk(i, xi)).powi(2);
         }
         let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
             1e-6
@@ -141,7 +149,8 @@ impl Dopri5 {
         let der2 = x
             .iter()
             .zip(f0.iter().zip(f1.iter()))
-            .map(|(&xi, (&a, &b))| ((b - a) / sk(xi)).powi(2))
+            .enumerate()
+            .map(|(i, (&xi, (&a, &b)))| ((b - a) / sk(i, xi)).powi(2))
             .sum::<f64>()
             .sqrt()
             / h;
@@ -185,7 +194,7 @@ impl Dopri5 {
             .sum()
     }
 
-    /// RMS over components of err_i / (atol + rtol * max(|x_i|, |x1_i|)).
+    /// RMS over components of err_i / (atol_i + rtol * max(|x_i|, |x1_i|)).
     /// NaN if anything in the step was not finite.
     fn error_norm(&self, x: &[f64], h: f64) -> f64 {
         let sum: f64 = x
@@ -193,7 +202,7 @@ impl Dopri5 {
             .zip(&self.xs)
             .enumerate()
             .map(|(i, (&x0, &x1))| {
-                let sk = self.atol + self.rtol * x0.abs().max(x1.abs());
+                let sk = self.atol[i] + self.rtol * x0.abs().max(x1.abs());
                 (h * self.combine(&E, i) / sk).powi(2)
             })
             .sum();

@@ -38,7 +38,7 @@ pub fn steady_point(ode: &PlantOde, g: f64, omega: f64) -> SteadyPoint {
             let euler = super::turbine::euler::Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma);
             let q_t = euler.steady_flow(kappa, omega, m, r, F, p.h_0);
             let q = r * q_t;
-            let power = euler.power(q_t, kappa, omega);
+            let power = euler.power(q_t, kappa, omega, ode.a_qs());
             SteadyPoint {
                 P_m: power.P_m,
                 q,

@@ -178,6 +178,9 @@ pub struct Structure {
     pub solver: SolverChoice,
     /// RK4 step, and upper bound of the adaptive step (s).
     pub max_step: f64,
+    /// Opening below which the turbine flow's time constant is bounded
+    /// (docs/model.md §4.5, D9).
+    pub opening_qs: f64,
 }
 
 impl Default for Structure {
@@ -189,6 +192,7 @@ impl Default for Structure {
             speed_reference: SpeedReference::Input,
             solver: SolverChoice::Adaptive { tol: 1e-6 },
             max_step: 0.005,
+            opening_qs: turbine::OPENING_QS,
         }
     }
 }
@@ -235,6 +239,12 @@ impl Structure {
         }
         if self.turbine == TurbineModel::Linearised {
             add(&["h_0"], "the Linearised turbine has no head");
+        }
+        if !system::uses_flow_state(*self) || self.turbine == TurbineModel::Linearised {
+            add(
+                &["opening_qs"],
+                "only a turbine flow behind the opening as a state (Euler, Hygov, IEEE on the rigid penstock) uses it",
+            );
         }
         if self.speed_reference == SpeedReference::Input {
             add(

@@ -5,7 +5,7 @@
 use super::best_speed;
 use super::equilibrium::{fill_state, opening};
 use super::governor::{Windup, GUARDS};
-use super::system::{Algebraics, PlantOde, StopReason, NX_MAX, Q_T_REVERSE};
+use super::system::{Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE};
 use super::{
     Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, SpeedReference, Structure,
 };
@@ -125,7 +125,16 @@ impl Simulator {
         let n = ode.dim();
         let solver = match s.solver {
             SolverChoice::Adaptive { tol } => {
-                Solver::Adaptive(Dopri5::new(n, tol, tol, s.max_step))
+                let mut ig = Dopri5::new(n, tol, tol, s.max_step);
+                if ode.orifice_flow() {
+                    // While the vanes are nearly closed the flow is of the
+                    // order of the opening, far below 1: its absolute error
+                    // must scale with it, else it is as large as the flow and
+                    // (as Z_0*q) noise in the lossless penstock's waves, and
+                    // T_w*dq/dt in the rigid penstock's head (docs/model.md §4.5).
+                    ig.set_atol(FLOW, tol * ode.a_qs());
+                }
+                Solver::Adaptive(ig)
             }
             SolverChoice::Rk4 => Solver::Fixed(Rk4::new(n, s.max_step)),
         };

@@ -6,7 +6,9 @@ use super::governor::{self, derivative_filter, governor, Windup, GUARDS};
 use super::penstock::{wave_lower_end, LumpedTanh, PD_STATES_MAX};
 use super::turbine::{euler::Euler, hygov, ieee, ieee_power, linearised, orifice_flow_rate};
 use super::waterway::{dq_hr_dt, dx_st_dt, inflow_from_wave, junction_head};
-use super::{shaft, Inputs, Parameters, PenstockModel, ShaftModel, Structure, TurbineModel};
+use super::{
+    shaft, Inputs, Parameters, PenstockModel, ShaftModel, SolverChoice, Structure, TurbineModel,
+};
 use crate::numerics::delay::DelayLine;
 use crate::numerics::dual::Real;
 use crate::numerics::roots::boundary;
@@ -99,6 +101,8 @@ pub struct PlantOde {
     /// (precomputed: P_R() takes a cosine).
     P_R: f64,
     P_hyd_base: f64,
+    /// Opening below which the flow's time constant is bounded (§4.5, D9).
+    a_qs: f64,
     /// [W+, W-] of the travelling wave.
     pub(crate) waves: DelayLine<2>,
     /// Smallest time between two history samples.
@@ -142,8 +146,10 @@ impl PlantOde {
         // exact to far below any tolerance.
         let finest = s.max_step.min(p.T_e) / HISTORY_STEP_MARGIN;
         let capacity = WAVE_SAMPLES_PER_STEP * ((2.0 * p.T_e / finest).ceil() as usize + 8);
+        let a_qs = quasi_static_opening(&p, s);
         PlantOde {
             euler: Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma),
+            a_qs,
             tanh,
             Z_0: p.Z_0(),
             r: p.r(),
@@ -173,6 +179,17 @@ impl PlantOde {
             omega_ref: u.omega_ref + r.omega_ref * dt,
             omega_shaft: u.omega_shaft + r.omega_shaft * dt,
         }
+    }
+
+    /// The opening below which the flow's time constant is bounded.
+    pub fn a_qs(&self) -> f64 {
+        self.a_qs
+    }
+
+    /// Whether the FLOW state is a flow behind the opening (§4.5): Euler,
+    /// Hygov, IEEE on the rigid penstock.
+    pub fn orifice_flow(&self) -> bool {
+        uses_flow_state(self.s) && self.s.turbine != TurbineModel::Linearised
     }
 
     pub fn tanh(&self) -> Option<&LumpedTanh> {
@@ -240,6 +257,7 @@ impl PlantOde {
                             a.kappa,
                             drive,
                             q_t,
+                            self.a_qs,
                         );
                         a.h = a.h_j - q * q.abs() * p.f_p1 - d_flow * (p.T_w * self.r);
                     }
@@ -250,7 +268,8 @@ impl PlantOde {
                         a.h = hh - q * q.abs() * p.f_p1;
                         a.W_plus = a.h_j + a.q_in * self.Z_0;
                         a.W_minus = W_minus;
-                        d_flow = orifice_flow_rate(p.T_wt, a.kappa, a.h * self.m - cent, q_t);
+                        d_flow =
+                            orifice_flow_rate(p.T_wt, a.kappa, a.h * self.m - cent, q_t, self.a_qs);
                     }
                     PenstockModel::LumpedTanh(_) => {
                         let tanh = self
@@ -260,13 +279,14 @@ impl PlantOde {
                         a.q_in = q;
                         a.h_j = junction_head(p.f_p0, x_st, q_hr, q);
                         a.h = a.h_j - q * q.abs() * p.f_p1 - tanh.output(z) * self.Z_0;
-                        d_flow = orifice_flow_rate(p.T_wt, a.kappa, a.h * self.m - cent, q_t);
+                        d_flow =
+                            orifice_flow_rate(p.T_wt, a.kappa, a.h * self.m - cent, q_t, self.a_qs);
                         tanh.derivatives(z, q, &mut d_pd);
                     }
                 }
                 a.q_t = q_t;
                 a.h_t = a.h * self.m;
-                let power = self.euler.power(q_t, a.kappa, omega);
+                let power = self.euler.power(q_t, a.kappa, omega, self.a_qs);
                 a.P_m = power.P_m;
                 a.eta_h = self.euler.eta_h(power.m_s, omega, a.h_t);
             }
@@ -278,7 +298,7 @@ impl PlantOde {
                         a.q_in = q;
                         a.h_j = junction_head(p.f_p0, x_st, q_hr, q);
                         let drive = a.h_j - q * q.abs() * p.f_p1;
-                        d_flow = orifice_flow_rate(p.T_w, g, drive, q);
+                        d_flow = orifice_flow_rate(p.T_w, g, drive, q, self.a_qs);
                         a.h = drive - d_flow * p.T_w;
                     }
                     PenstockModel::TravellingWave => {
@@ -309,7 +329,7 @@ impl PlantOde {
             }
             TurbineModel::Hygov => {
                 a.q = x[FLOW];
-                let (dq, h) = hygov::flow_and_head(p.T_w, p.h_0, g, a.q);
+                let (dq, h) = hygov::flow_and_head(p.T_w, p.h_0, g, a.q, self.a_qs);
                 d_flow = dq;
                 a.h = h;
                 a.P_m = ieee_power(p.A_t, p.q_nl, p.D_t, h, a.q, g, omega);
@@ -498,6 +518,23 @@ impl PlantOde {
             self.pending.insert(i, b);
         }
     }
+}
+
+/// The threshold of §4.5 the equations use: `opening_qs`, raised for RK4
+/// to max_step/T (T the flow equation's water starting time) so that the
+/// bounded relaxation rate, at most about 2.5/(T*a_qs) for heads up to
+/// 1.5 pu, stays inside RK4's stability interval (2.78/max_step).
+fn quasi_static_opening(p: &Parameters, s: Structure) -> f64 {
+    if s.solver != SolverChoice::Rk4 || !uses_flow_state(s) || s.turbine == TurbineModel::Linearised
+    {
+        return s.opening_qs;
+    }
+    let T = match (s.turbine, s.penstock) {
+        (TurbineModel::Euler, PenstockModel::Rigid) => p.T_wt + p.m() * p.r() * p.T_w,
+        (TurbineModel::Euler, _) => p.T_wt,
+        _ => p.T_w,
+    };
+    s.opening_qs.max(s.max_step / T)
 }
 
 /// Whether the FLOW state is integrated: not for IEEE on an elastic

@@ -42,11 +42,12 @@ impl Euler {
 
     /// m_s = xi*(q_t/kappa)*(cos(alpha_1) + tan(alpha_1R)*sin(alpha_1)),
     /// alpha_1 = asin(kappa*sin(alpha_1R));
-    /// P_m = q_t*(m_s - psi*omega)*omega/eta_R (D2: power form, rated point 1).
-    pub fn power<R: Real>(&self, q_t: R, kappa: R, omega: R) -> EulerPower<R> {
+    /// P_m = q_t*(m_s - psi*omega)*omega/eta_R (D2: power form, rated point 1);
+    /// q_t/kappa as `through_opening` with the threshold `a_qs` (§4.5).
+    pub fn power<R: Real>(&self, q_t: R, kappa: R, omega: R, a_qs: f64) -> EulerPower<R> {
         let s1 = (kappa * self.sin_a1R).min(R::cst(1.0));
         let cos_a1 = (-(s1 * s1) + 1.0).sqrt();
-        let m_s = through_opening(q_t, kappa) * (cos_a1 + s1 * self.tan_a1R) * self.xi;
+        let m_s = through_opening(q_t, kappa, a_qs) * (cos_a1 + s1 * self.tan_a1R) * self.xi;
         EulerPower {
             m_s,
             P_m: q_t * (m_s - omega * self.psi) * omega / self.eta_R,
@@ -84,7 +85,7 @@ mod tests {
         // q_t = 1, h_t = 1, omega = 1, kappa = 1: m_s = xi/cos(alpha_1R),
         // so P_m = (xi/cos(alpha_1R) - psi)/eta_R = 1 and eta_h = eta_R.
         let e = Euler::new(0.376, 0.906, 0.738, 0.369);
-        let p = e.power(1.0, 1.0, 1.0);
+        let p = e.power(1.0, 1.0, 1.0, crate::plant::turbine::OPENING_QS);
         assert!((p.m_s - 0.906 / 0.738f64.cos()).abs() < 1e-14);
         assert!((p.P_m - 1.0).abs() < 1e-14);
         assert!((e.eta_h(p.m_s, 1.0, 1.0) - e.eta_R).abs() < 1e-14);

@@ -27,7 +27,7 @@ r, m = Q_Rt / Q_R, H_R / H_Rt
 eta_R = xi / math.cos(alpha_1R) - psi
 Z_0 = T_w / T_e
 sin_a1R, tan_a1R = math.sin(alpha_1R), math.tan(alpha_1R)
-QS2 = 0.01 ** 2  # OPENING_QS^2 floor of the orifice equation
+A_QS = 1e-3  # opening_qs: the flow's time constant bounded below it (D9)
 TOL, MAX_STEP = 1e-6, 0.005
 
 
@@ -62,7 +62,7 @@ class History:
 def euler_power(q_t, kappa, omega):
     s1 = min(kappa * sin_a1R, 1.0)
     cos_a1 = math.sqrt(1.0 - s1 * s1)
-    m_s = xi * (q_t * kappa / max(kappa * kappa, QS2)) * (cos_a1 + tan_a1R * s1)
+    m_s = xi * (q_t * kappa / max(kappa * kappa, A_QS ** 4)) * (cos_a1 + tan_a1R * s1)
     return q_t * (m_s - psi * omega) * omega / eta_R
 
 
@@ -85,7 +85,8 @@ def make_rhs(hist, P_g):
         # Euler turbine
         cent = sigma * (omega * omega - 1.0)
         a2 = kappa * kappa
-        dq_t = (a2 * (m * h - cent) - q_t * abs(q_t)) / (T_wt * max(a2, QS2))
+        phi = max(a2, A_QS * max(kappa, min(abs(q_t), A_QS)), 5e-324)
+        dq_t = (a2 * (m * h - cent) - q_t * abs(q_t)) / (T_wt * phi)
         P_m = euler_power(q_t, kappa, omega)
         domega = (P_m - P_g) / (T_a * max(omega, 1e-6))
         # governor

@@ -860,4 +860,15 @@ mod tests {
         }
         assert!(names > 0);
     }
+
+    /// The table's default threshold (a literal: build.rs reads the table
+    /// without the plant) is the plant's.
+    #[test]
+    fn default_opening_qs_is_the_plants() {
+        let h = Hydro::new();
+        assert_eq!(
+            h.values.structure(1e-6).opening_qs,
+            crate::plant::turbine::OPENING_QS
+        );
+    }
 }

@@ -12,6 +12,8 @@ reopen: the transient where a regularisation of the closed valve shows.
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2Error
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
@@ -96,9 +98,9 @@ def test_closure_below_a_lowered_upper_limit(fmu_path):
 @pytest.mark.parametrize("turbine", ["euler", "ieee"])
 def test_rk4_closure(fmu_path, turbine):
     """RK4 raises the threshold to max_step/T (4.1e-3 for Euler on the
-    travelling wave, 5 ms): measured within 7.8e-5 (h) of the limit, so
-    within the task's accuracy with room to spare in omega, P_m and g only;
-    h is held to twice the measured value."""
+    travelling wave, 5 ms). Measured against the limit: at most 1e-5 in
+    omega, P_m and g, and 7.8e-5 (Euler) and 9.7e-5 (IEEE, rigid) in h,
+    which is held to 2e-4 (docs/model.md §4.5)."""
     penstock = "travelling_wave" if turbine == "euler" else "rigid"
     ref = limit(fmu_path, turbine, penstock)
     run = s2(fmu_path, turbine, penstock, solver=RK4)
@@ -193,3 +195,19 @@ def test_euler_flow_against_radau(fmu_path):
     # Measured: q_t 8.7e-7 (the flow lagging by the bounded time constant
     # as the vanes start to reopen), P_m 1.3e-6, h 5.9e-6.
     assert d[0] < 3e-6 and d[1] < 1e-5 and d[2] < EXACT, d
+
+
+@pytest.mark.parametrize("value", [0.0, 1e-7, 0.2])
+def test_threshold_outside_its_range_is_refused(make_slave, vr, value):
+    """opening_qs outside 1e-6 .. 0.1 (below 1e-6 a closure would take
+    millions of steps; 0 is the singular equation): fmi2Error naming the
+    variable, the value and the range; the value unchanged."""
+    s = make_slave(loggingOn=True)
+    s.setupExperiment()
+    s.enterInitializationMode()
+    with pytest.raises(FMICallException) as e:
+        s.setReal([vr["opening_qs"]], [value])
+    assert e.value.status == fmi2Error
+    message = s.last_message()
+    assert "opening_qs" in message and "[0.000001, 0.1]" in message, message
+    assert s.getReal([vr["opening_qs"]]) == [1e-3]

@@ -1087,8 +1087,7 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// The table declares no `nominal`, so every nominal is 1.0 (the
-    /// standard's default; the model is in per unit).
+    /// The model's nominals (the table declares none: 1.0 in the XML).
     pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
         let f = Func::GetNominalsOfContinuousStates;
         if let Err(s) = self.enter(f) {
@@ -1097,7 +1096,7 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check_nx(f, "nx", out.len()) {
             return s;
         }
-        out.fill(1.0);
+        self.sim.model.nominals(out);
         Status::Ok
     }
 

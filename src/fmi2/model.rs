@@ -98,6 +98,12 @@ pub trait FmuModel: Clone + Send + Sized {
     fn get_derivatives(&mut self, _dx: &mut [f64]) -> Result<(), String> {
         Err("Model Exchange is not supported".into())
     }
+    /// Model Exchange: the states' nominal values, which hosts take as the
+    /// scale of their absolute tolerance (1.0, the standard's default, unless
+    /// the model knows a state to matter far below it).
+    fn nominals(&self, x_nominal: &mut [f64]) {
+        x_nominal.fill(1.0);
+    }
     /// Model Exchange: numberOfEventIndicators (build.rs writes the same
     /// number into the XML; tests/model_description.rs checks they agree).
     const EVENT_INDICATORS: usize = 0;

@@ -587,6 +587,18 @@ impl FmuModel for Hydro {
         Ok(())
     }
 
+    /// 1 (per unit), except the flow behind the opening: near closure it is
+    /// of the order of the opening and matters far below 1 (docs/model.md
+    /// §4.5), so its nominal is the threshold a_qs, and a host that scales
+    /// its absolute tolerance by the nominal (CVode in FMPy) integrates it
+    /// as the FMU's own solver does.
+    fn nominals(&self, x_nominal: &mut [f64]) {
+        x_nominal.fill(1.0);
+        if let Some(sim) = self.sim.as_ref().filter(|s| s.ode.orifice_flow()) {
+            x_nominal[FLOW] = sim.ode.a_qs();
+        }
+    }
+
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(format!(

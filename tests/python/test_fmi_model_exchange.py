@@ -325,10 +325,16 @@ def test_states_match_their_variables(running, nx, states, vr):
         assert a == pytest.approx(b, rel=1e-12, abs=1e-15), name
 
 
-def test_nominals_are_one(running, nx):
+def test_nominals(running, nx, states):
+    """1 (per unit) except the Euler flow behind the opening, whose nominal is
+    the threshold opening_qs (1e-3): hosts scale their absolute tolerance by
+    it, and near closure the flow is of the order of the opening
+    (docs/model.md §4.5). This used to be 1 for every state; it changed with
+    the closure treatment, which needs the flow integrated to its own scale."""
     nominals = array(nx, [0.0] * nx)
     running.getNominalsOfContinuousStates(nominals, nx)
-    assert list(nominals) == [1.0] * nx
+    flow = states.index("x_flow")
+    assert list(nominals) == [1e-3 if i == flow else 1.0 for i in range(nx)]
 
 
 @pytest.mark.parametrize("func", ["fmi2GetContinuousStates", "fmi2GetDerivatives",

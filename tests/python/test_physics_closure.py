@@ -108,27 +108,29 @@ def test_rk4_closure(fmu_path, turbine):
     assert max(d["omega"], d["P_m"], d["g"]) < EXACT and d["h"] < 2e-4, d
 
 
-def test_model_exchange_closure(fmu_path):
-    """CVode through FMPy runs the closure with no start value but the
-    rigid penstock and the S2 input. Its absolute tolerance is the host's
-    (FMPy: rtol times the nominal 1): at rtol 1e-8 it is within the task's
-    accuracy of the limit in omega, P_m and g (measured 6.6e-8, 1.2e-6,
-    1.4e-7) and 1.8e-4 in h, the T_w*dq/dt of a flow of 1e-5."""
+@pytest.mark.parametrize("turbine", ["euler", "ieee"])
+def test_model_exchange_closure(fmu_path, turbine):
+    """CVode through FMPy at its default (the default experiment's relative
+    tolerance 1e-6; the absolute one is that times the states' nominals, the
+    flow's being opening_qs) runs the closure on the rigid penstock. Measured
+    against the limit: at most 1.5e-5 in omega, P_m and g, and 9.8e-5
+    (Euler), 1.3e-4 (IEEE) in h, the T_w*dq/dt of a flow of 1e-5; h is held
+    to 3e-4. (With every nominal 1: 1.3e-2 in h, 5e-3 in omega for IEEE.)"""
     stop = 120.0
     rows = [(0.0, 0.9), (T_STEP, 0.9), (T_STEP, 0.3), (stop, 0.3)]
     inp = np.array([(t, p, 1.0, 1.0) for t, p in rows],
                    dtype=[("time", float), ("P_g", float), ("omega_ref", float),
                           ("omega_shaft", float)])
+    start = {"turbine_model": TURBINES[turbine], "penstock_model": PENSTOCKS["rigid"]}
     me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", stop_time=stop,
-                      output_interval=DT, input=inp, relative_tolerance=1e-8,
-                      start_values={"penstock_model": PENSTOCKS["rigid"]}, output=NAMES)
+                      output_interval=DT, input=inp, start_values=start, output=NAMES)
     me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
     me = me[np.abs(me["time"] / DT - np.round(me["time"] / DT)) < 1e-6]
-    ref = limit(fmu_path, "euler", "rigid", stop=stop)
+    ref = limit(fmu_path, turbine, "rigid", stop=stop)
     assert len(me) == len(ref["h"])
     d = distance({n: me[n] for n in NAMES}, ref)
     assert all(np.all(np.isfinite(me[n])) for n in NAMES)
-    assert max(d["omega"], d["P_m"], d["g"]) < EXACT and d["h"] < 5e-4, d
+    assert max(d["omega"], d["P_m"], d["g"]) < EXACT and d["h"] < 3e-4, d
 
 
 def test_euler_flow_against_radau(fmu_path):

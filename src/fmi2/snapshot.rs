@@ -9,8 +9,9 @@ use super::state_machine::State;
 
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
 /// Raised whenever the form of the bytes changes (2: the model bytes may
-/// carry more of the model's state), so an older state is refused, not misread.
-const VERSION: u32 = 2;
+/// carry more of the model's state; 3: the parameter opening_qs), so an
+/// older state is refused, not misread.
+const VERSION: u32 = 3;
 
 pub(super) fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
     let mut out = Vec::new();

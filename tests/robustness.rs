@@ -1292,3 +1292,37 @@ fn tolerance_below_its_floor_is_raised_and_refused_in_a_state() {
         g.last_message()
     );
 }
+
+/// A plant far stiffer than its max_step suggests (a 0.13 ms wave travel
+/// time behind the 1.2 s water starting time: eigenvalues near Z_0/T_e) ends
+/// a long communication step with a Discard that says so, once its budget
+/// of internal steps is spent, instead of crawling for minutes; from a state
+/// saved before, shorter communication steps get through (found by
+/// `deserialize_state`, fuzz/corpus/deserialize_state/regress-stiff-short-wave).
+#[test]
+fn stiff_plant_discards_a_long_step_and_takes_short_ones() {
+    let mut f = Fmu::started(&[
+        (Var::turbine_model, 2.0),
+        (Var::penstock_model, 3.0),
+        (Var::tanh_order, 2.0),
+        (Var::T_e, 1.28e-4),
+    ]);
+    let before = f.get_state();
+    assert_eq!(f.step(0.0, 0.05), DISCARD);
+    let m = f.last_message();
+    assert!(
+        m.contains("internal steps spent") && m.contains("shorter communication steps"),
+        "{m}"
+    );
+    let mut t = f64::NAN;
+    assert_eq!(unsafe { fmi2GetRealStatus(f.c, 2, &mut t) }, OK);
+    assert!(t > 0.0 && t < 0.05, "last successful time {t}");
+    assert!(f.get(&outputs_vrs()).iter().all(|x| x.is_finite()));
+    f.set_state(&before);
+    let mut t = 0.0;
+    for _ in 0..4 {
+        assert_eq!(f.step(t, 5e-4), OK, "{}", f.last_message());
+        t += 5e-4;
+    }
+    f.free_state(before);
+}

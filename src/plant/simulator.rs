@@ -343,6 +343,10 @@ impl Simulator {
 
     /// Advance to `t_end` with the inputs on their ramps.
     fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
+        let planned = ((t_end - self.t) / self.ode.s.max_step).ceil();
+        let budget = (STEP_BUDGET_FACTOR * planned).max(MIN_STEP_BUDGET as f64) as u64;
+        self.ode.steps_left = budget;
+        self.ode.steps_budget = budget;
         let n = self.ode.dim();
         let x = &mut self.x[..n];
         let outcome = match &mut self.solver {
@@ -422,6 +426,15 @@ impl Simulator {
     }
 }
 
+/// A communication step may take `STEP_BUDGET_FACTOR` times the internal
+/// steps that `max_step` plans, and at least `MIN_STEP_BUDGET` (as CVODE's
+/// mxstep or DOPRI5's nmax): a plant made stiff far beyond its time scales
+/// (a wave travel time of 0.1 ms behind a water starting time of 1 s) would
+/// otherwise take the explicit solver hours per step; the host gets a
+/// Discard and can take shorter communication steps.
+const STEP_BUDGET_FACTOR: f64 = 10.0;
+const MIN_STEP_BUDGET: u64 = 100_000;
+
 fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
     match reason {
         StopReason::Stall { omega } => format!(
@@ -436,5 +449,10 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
             "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (pump mode is not modelled)"
         ),
         StopReason::NotFinite => format!("the plant state became non-finite after t = {t} s"),
+        StopReason::TooMuchWork { steps, max_step } => format!(
+            "{steps} internal steps spent at t = {t} s without reaching the end of the communication step: \
+             the plant is far stiffer here than max_step = {max_step} s suggests (time constants such as T_e, C_s, T_G \
+             far below the others); take shorter communication steps, or check the parameters"
+        ),
     }
 }

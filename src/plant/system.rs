@@ -74,10 +74,21 @@ pub struct Algebraics<R = f64> {
 /// Why a step was ended early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StopReason {
-    Stall { omega: f64 },
-    Runaway { omega: f64 },
-    ReverseFlow { q_t: f64 },
+    Stall {
+        omega: f64,
+    },
+    Runaway {
+        omega: f64,
+    },
+    ReverseFlow {
+        q_t: f64,
+    },
     NotFinite,
+    /// The communication step's budget of internal steps is spent.
+    TooMuchWork {
+        steps: u64,
+        max_step: f64,
+    },
 }
 
 /// The plant ODE. Over each communication step the inputs are
@@ -117,6 +128,10 @@ pub struct PlantOde {
     /// (time, count) of the switches located at one instant, so that a
     /// chattering classification cannot stall the integrator.
     pub(crate) switches_at: (f64, u32),
+    /// Internal steps the current communication step may still take, and
+    /// how many it was given (`Simulator` sets both).
+    pub(crate) steps_left: u64,
+    pub(crate) steps_budget: u64,
 }
 
 /// Step of the central difference for dv/dt along the solution (s); its
@@ -162,6 +177,8 @@ impl PlantOde {
             stop: None,
             windup: Windup::Integrating,
             switches_at: (f64::NAN, 0),
+            steps_left: u64::MAX,
+            steps_budget: u64::MAX,
             p,
             s,
             inputs,
@@ -616,6 +633,14 @@ impl OdeSystem for PlantOde {
 
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
         let (t0, h) = (step.t0(), step.h());
+        if self.steps_left == 0 {
+            self.stop = Some(StopReason::TooMuchWork {
+                steps: self.steps_budget,
+                max_step: self.s.max_step,
+            });
+            return Flow::Stop;
+        }
+        self.steps_left -= 1;
         if let Some(reason) = self.check(t0 + h, step.x1()) {
             self.stop = Some(reason);
             return Flow::Stop;

@@ -1252,8 +1252,10 @@ impl<M: FmuModel> Instance<M> {
 
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
 /// Raised whenever the form of the bytes changes (2: the model bytes may
-/// carry more of the model's state), so an older state is refused, not misread.
-const VERSION: u32 = 2;
+/// carry more of the model's state; 3: the model reads its history
+/// differently, so an older one would not continue as it was saved), so an
+/// older state is refused, not misread.
+const VERSION: u32 = 3;
 
 fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
     let mut out = Vec::new();

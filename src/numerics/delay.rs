@@ -1,10 +1,17 @@
 //! History of vector samples for retarded values x(t - tau), interpolated
-//! with cubic Lagrange polynomials (4th order, matching the integrators).
+//! with quintic Lagrange polynomials on centred stencils.
+//!
+//! Quintic: its error is O(spacing^6), below the O(h^5) local error of the
+//! steps that produce the samples (a few per step), so the history is as
+//! accurate as the integration. Centred (three nodes each side of `t`): a
+//! history read back into itself one travel time later (the waves reflect
+//! at both ends) would make an off-centre stencil amplify its own error
+//! from pass to pass, like an off-centre semi-Lagrangian scheme.
 
 use std::collections::VecDeque;
 
-/// Nodes of the interpolating polynomial.
-const NODES: usize = 4;
+/// Nodes of the interpolating polynomial (even: centred on the interval).
+pub const NODES: usize = 6;
 
 /// A time-ordered history of samples (t, [f64; M]) covering at least the last
 /// `horizon` seconds.
@@ -67,8 +74,8 @@ impl<const M: usize> DelayLine<M> {
     }
 
     /// Append a sample at `t` (strictly after the newest one) and drop those
-    /// no longer needed: every time in [newest - horizon, newest] keeps two
-    /// nodes on each side where the history has them.
+    /// no longer needed: every time in [newest - horizon, newest] keeps
+    /// NODES/2 nodes on each side where the history has them.
     pub fn push(&mut self, t: f64, value: [f64; M]) {
         debug_assert!(
             self.samples.back().is_none_or(|&(tb, _)| t > tb),
@@ -76,7 +83,7 @@ impl<const M: usize> DelayLine<M> {
         );
         self.samples.push_back((t, value));
         let oldest_needed = t - self.horizon;
-        while self.samples.len() > NODES && self.samples[2].0 <= oldest_needed {
+        while self.samples.len() > NODES && self.samples[NODES / 2].0 <= oldest_needed {
             self.samples.pop_front();
         }
         let oldest = self.samples[0].0;
@@ -85,8 +92,8 @@ impl<const M: usize> DelayLine<M> {
         }
     }
 
-    /// The value at `t`: the first sample's before it, cubic Lagrange
-    /// interpolation on the four nodes around `t` inside the history (fewer
+    /// The value at `t`: the first sample's before it, Lagrange
+    /// interpolation on the NODES nodes around `t` inside the history (fewer
     /// and lower order only while there are fewer samples), the newest
     /// sample's after it (no extrapolation). O(log n).
     ///
@@ -108,7 +115,7 @@ impl<const M: usize> DelayLine<M> {
         let k = (hi + 1 - lo).min(NODES);
         let start = i.saturating_sub(NODES / 2).clamp(lo, hi + 1 - k);
         if k == NODES {
-            return self.cubic(t, start);
+            return self.full(t, start);
         }
         let nodes = self.samples.range(start..start + k);
         let mut out = [0.0; M];
@@ -146,31 +153,26 @@ impl<const M: usize> DelayLine<M> {
         (lo, hi)
     }
 
-    /// Cubic Lagrange interpolation at `t` on the four samples from `start`:
-    /// the nodes copied out of the ring once, each weight as one quotient
-    /// of products (the hot path of every delayed value).
+    /// Lagrange interpolation at `t` on the NODES samples from `start`: the
+    /// nodes copied out of the ring once, each weight as one quotient of
+    /// products (the hot path of every delayed value).
     #[inline]
-    fn cubic(&self, t: f64, start: usize) -> [f64; M] {
-        let (s0, s1, s2, s3) = (
-            &self.samples[start],
-            &self.samples[start + 1],
-            &self.samples[start + 2],
-            &self.samples[start + 3],
-        );
-        let (t0, t1, t2, t3) = (s0.0, s1.0, s2.0, s3.0);
-        let (d0, d1, d2, d3) = (t - t0, t - t1, t - t2, t - t3);
-        let w = [
-            (d1 * d2 * d3) / ((t0 - t1) * (t0 - t2) * (t0 - t3)),
-            (d0 * d2 * d3) / ((t1 - t0) * (t1 - t2) * (t1 - t3)),
-            (d0 * d1 * d3) / ((t2 - t0) * (t2 - t1) * (t2 - t3)),
-            (d0 * d1 * d2) / ((t3 - t0) * (t3 - t1) * (t3 - t2)),
-        ];
+    fn full(&self, t: f64, start: usize) -> [f64; M] {
+        let nodes: [&(f64, [f64; M]); NODES] = std::array::from_fn(|j| &self.samples[start + j]);
+        let d: [f64; NODES] = std::array::from_fn(|j| t - nodes[j].0);
         let mut out = [0.0; M];
-        for (o, ((a, b), (c, d))) in out
-            .iter_mut()
-            .zip(s0.1.iter().zip(&s1.1).zip(s2.1.iter().zip(&s3.1)))
-        {
-            *o = w[0] * a + w[1] * b + w[2] * c + w[3] * d;
+        for (j, (tj, vj)) in nodes.iter().enumerate() {
+            let (mut num, mut den) = (1.0, 1.0);
+            for (m, (tm, _)) in nodes.iter().enumerate() {
+                if m != j {
+                    num *= d[m];
+                    den *= tj - tm;
+                }
+            }
+            let w = num / den;
+            for (o, v) in out.iter_mut().zip(vj) {
+                *o += w * v;
+            }
         }
         out
     }
@@ -233,15 +235,18 @@ mod tests {
     }
 
     #[test]
-    fn cubic_is_exact_on_non_uniform_nodes() {
-        let f = |t: f64| [1.0 - 2.0 * t + 0.5 * t * t - 0.3 * t * t * t, 3.0 * t];
+    fn quintic_is_exact_on_non_uniform_nodes() {
+        let f = |t: f64| {
+            let p = 1.0 - 2.0 * t + 0.5 * t * t - 0.3 * t.powi(3) + 0.2 * t.powi(4);
+            [p - 0.05 * t.powi(5), 3.0 * t]
+        };
         let ts = [0.0, 0.1, 0.35, 0.4, 0.9, 1.0, 1.7, 2.05, 2.1];
         let d = line(&ts, f);
         for i in 0..=210 {
             let t = 0.01 * i as f64;
             let (got, want) = (d.eval(t), f(t));
             for (g, w) in got.iter().zip(want) {
-                assert!((g - w).abs() < 1e-13, "t {t}: {g} vs {w}");
+                assert!((g - w).abs() < 1e-12, "t {t}: {g} vs {w}");
             }
         }
     }
@@ -254,7 +259,7 @@ mod tests {
     }
 
     #[test]
-    fn sine_error_is_fourth_order() {
+    fn sine_error_is_sixth_order() {
         let err = |h: f64| {
             let n = (10.0 / h) as usize;
             let ts: Vec<f64> = (0..=n).map(|i| i as f64 * h).collect();
@@ -265,7 +270,7 @@ mod tests {
                 .fold(0.0, f64::max)
         };
         let order = (err(0.1) / err(0.05)).log2();
-        assert!((3.7..4.3).contains(&order), "order {order}");
+        assert!((5.7..6.3).contains(&order), "order {order}");
     }
 
     #[test]
@@ -286,11 +291,11 @@ mod tests {
             let t = i as f64 * h;
             d.push(t, [t.sin()]);
             let oldest = d.samples().next().unwrap().0;
-            assert!(d.len() <= (1.0 / h) as usize + 4, "{} samples", d.len());
+            assert!(d.len() <= (1.0 / h) as usize + NODES, "{} samples", d.len());
             if t > 1.5 {
-                let second = d.samples().nth(1).unwrap().0;
+                let inner = d.samples().nth(NODES / 2 - 1).unwrap().0;
                 assert!(
-                    second <= t - 1.0 && oldest > t - 1.0 - 3.0 * h,
+                    inner <= t - 1.0 && oldest > t - 1.0 - (NODES / 2 + 1) as f64 * h,
                     "t {t}: oldest {oldest}"
                 );
                 let tq = t - 1.0;

@@ -305,7 +305,18 @@ impl Integrator for Dopri5 {
             }
             let (hs, lands) = step_to(t, h, cap, t_end);
             self.stages(sys, t, x, hs);
-            let err = self.error_norm(x, hs);
+            let mut err = self.error_norm(x, hs);
+            if err <= 1.0 {
+                self.prepare_dense(x, hs);
+                let dense = Dense {
+                    t0: t,
+                    h: hs,
+                    x0: x,
+                    x1: &self.xs,
+                    rcont: &self.rcont,
+                };
+                err = err.max(sys.recorded_error(&dense, self.atol, self.rtol));
+            }
             if err.is_nan() || err > 1.0 {
                 // Non-finite: shrink as much as the controller allows.
                 let fac = if err.is_finite() {
@@ -322,7 +333,6 @@ impl Integrator for Dopri5 {
             if rejected {
                 h_new = h_new.min(hs);
             }
-            self.prepare_dense(x, hs);
             let dense = Dense {
                 t0: t,
                 h: hs,
@@ -379,6 +389,8 @@ mod tests {
         dense_err: f64,
         stop_after: usize,
         nan_after: f64,
+        /// Step whose recorded error is the tolerance: (h / this)^5.
+        recorded_at: f64,
     }
 
     impl Test {
@@ -390,6 +402,7 @@ mod tests {
                 dense_err: 0.0,
                 stop_after: usize::MAX,
                 nan_after: f64::INFINITY,
+                recorded_at: f64::INFINITY,
             }
         }
         fn x0(&self) -> Vec<f64> {
@@ -421,6 +434,9 @@ mod tests {
         }
         fn max_step(&self, _t: f64) -> f64 {
             self.max_step
+        }
+        fn recorded_error(&self, step: &dyn DenseOutput, _atol: f64, _rtol: f64) -> f64 {
+            (step.h() / self.recorded_at).powi(5)
         }
         fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
             if self.steps.len() == self.stop_after {
@@ -490,6 +506,24 @@ mod tests {
             t = t_end;
         }
         assert!(max_err(&x, &sys.exact(t)) < 1e-3);
+    }
+
+    #[test]
+    fn the_recorded_error_bounds_the_step() {
+        // At 1e-3 the oscillator alone takes steps of about 0.3; a system
+        // whose recorded history errs by (h/0.05)^5 keeps them at 0.05, and
+        // the controller finds that bound rather than staying far below it.
+        let mut sys = Test::new(2);
+        sys.recorded_at = 0.05;
+        let mut x = sys.x0();
+        let mut ig = Dopri5::new(2, 1e-3, 1e-3, f64::INFINITY);
+        assert_eq!(ig.advance(&mut sys, 0.0, &mut x, 10.0), Outcome::Reached);
+        let longest = sys.steps.iter().map(|s| s.1).fold(0.0, f64::max);
+        let n = sys.steps.len() as f64;
+        assert!(
+            longest <= 0.05 && n < 10.0 / 0.03,
+            "longest {longest}, {n} steps"
+        );
     }
 
     #[test]

@@ -26,6 +26,14 @@ pub trait OdeSystem {
     /// moves on. Returning `Flow::Stop` rejects the step: the integrator keeps
     /// the state at the start of this step and reports `Outcome::Stopped`.
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow;
+    /// The error of what `accept` would record from this step (e.g. a
+    /// history later read by interpolation), estimated from the step's dense
+    /// output, relative to atol + rtol*|value|. An adaptive integrator takes
+    /// it into its own error estimate, so that the tolerance bounds the
+    /// recorded history as well as the state.
+    fn recorded_error(&self, _step: &dyn DenseOutput, _atol: f64, _rtol: f64) -> f64 {
+        0.0
+    }
     /// Where in a step (before `accept`) the right-hand side switches, as
     /// theta in (0, 1] just past the switch, if it does: the integrator then
     /// ends the step there (accepting it up to theta) and calls `switch`.

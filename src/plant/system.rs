@@ -7,10 +7,11 @@ use super::penstock::{wave_lower_end, LumpedTanh, PD_STATES_MAX};
 use super::turbine::{euler::Euler, hygov, ieee, ieee_power, linearised, orifice_flow_rate};
 use super::waterway::{dq_hr_dt, dx_st_dt, inflow_from_wave, junction_head};
 use super::{shaft, Inputs, Parameters, PenstockModel, ShaftModel, Structure, TurbineModel};
-use crate::numerics::delay::DelayLine;
+use crate::numerics::delay::{self, DelayLine};
 use crate::numerics::dual::Real;
 use crate::numerics::roots::boundary;
 use crate::numerics::{DenseOutput, Flow, OdeSystem};
+use std::cell::Cell;
 use std::collections::VecDeque;
 
 /// State layout. Every configuration has the same first `CORE` states (those
@@ -34,13 +35,28 @@ pub const NX_MAX: usize = CORE + PD_STATES_MAX;
 pub const Q_T_REVERSE: f64 = -0.01;
 
 /// Wave history samples recorded per accepted step (at quarter steps, from
-/// the integrator's dense output), so that the cubic interpolation of the
-/// delayed waves is much finer than the step.
+/// the integrator's dense output), so that the interpolation of the delayed
+/// waves is much finer than the step (`recorded_error` checks that it is).
 const WAVE_SAMPLES_PER_STEP: usize = 4;
+
+/// Longest step per wave travel time: the delayed times of a step then stay
+/// NODES/2 sample spacings behind its start, so every delayed value is read
+/// on a centred stencil of samples already recorded (none of the step's own).
+const WAVE_STEP_PER_T_E: f64 =
+    WAVE_SAMPLES_PER_STEP as f64 / (WAVE_SAMPLES_PER_STEP + delay::NODES / 2) as f64;
+
+/// Where the history's error is estimated, in sample spacings from the
+/// step's start: between the first two interior samples, where the
+/// polynomial through the step's samples errs most.
+const CHECK_AT: f64 = 1.5;
 
 /// How much shorter than max_step the internal steps may be, on average over
 /// the history's span, before the preallocated history would have to grow.
 const HISTORY_STEP_MARGIN: f64 = 8.0;
+
+/// Closest spacing of two history samples, per wave travel time; kinks
+/// closer than that count as one.
+const MIN_SPACING_PER_T_E: f64 = 1e-4;
 
 /// Every algebraic quantity at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -113,6 +129,33 @@ pub struct PlantOde {
     /// (time, count) of the switches located at one instant, so that a
     /// chattering classification cannot stall the integrator.
     pub(crate) switches_at: (f64, u32),
+    /// The samples `recorded_error` computed for the step it was given, so
+    /// that `accept` of that same step need not compute them again.
+    samples: Cell<StepSamples>,
+}
+
+/// The waves leaving at the sample points of one step, with the step
+/// (start, length, end state) they belong to.
+#[derive(Clone, Copy, Debug)]
+struct StepSamples {
+    t0: f64,
+    h: f64,
+    x1: [f64; NX_MAX],
+    waves: [[f64; 2]; WAVE_SAMPLES_PER_STEP + 1],
+}
+
+impl StepSamples {
+    const NONE: StepSamples = StepSamples {
+        t0: f64::NAN,
+        h: f64::NAN,
+        x1: [f64::NAN; NX_MAX],
+        waves: [[f64::NAN; 2]; WAVE_SAMPLES_PER_STEP + 1],
+    };
+
+    fn of(&self, step: &dyn DenseOutput) -> bool {
+        let x1 = step.x1();
+        self.t0 == step.t0() && self.h == step.h() && self.x1[..x1.len()] == *x1
+    }
 }
 
 /// Step of the central difference for dv/dt along the solution (s); its
@@ -132,14 +175,14 @@ impl PlantOde {
             _ => None,
         };
         // The history spans 2*T_e (the delay line's horizon below). The
-        // adaptive steps shrink below max_step in transients (to about
-        // max_step/3 in S2), so room is made for steps down to
-        // max_step/HISTORY_STEP_MARGIN: the history then never grows, and
-        // fmi2DoStep never allocates (tests/alloc_free.rs).
-        // Samples closer than the finest planned spacing are skipped, so that
-        // steps shortened far below that (e.g. at a limiter) cannot make the
-        // history grow without bound; cubic interpolation at that spacing is
-        // exact to far below any tolerance.
+        // adaptive steps shrink below max_step in transients, so room is
+        // made for steps down to max_step/HISTORY_STEP_MARGIN on average:
+        // the history then does not grow, and fmi2DoStep does not allocate
+        // (tests/alloc_free.rs). Samples closer than MIN_SPACING_PER_T_E*T_e
+        // are skipped, so that steps shortened far below any the tolerance
+        // asks for (e.g. at a located switch) cannot make it grow without
+        // bound; the history is exact to far below any tolerance at that
+        // spacing.
         let finest = s.max_step.min(p.T_e) / HISTORY_STEP_MARGIN;
         let capacity = WAVE_SAMPLES_PER_STEP * ((2.0 * p.T_e / finest).ceil() as usize + 8);
         PlantOde {
@@ -152,10 +195,11 @@ impl PlantOde {
             P_hyd_base: p.P_hyd_base(),
             waves: DelayLine::new(2.0 * p.T_e, capacity),
             pending: VecDeque::with_capacity(capacity / WAVE_SAMPLES_PER_STEP),
-            wave_spacing: finest / WAVE_SAMPLES_PER_STEP as f64,
+            wave_spacing: MIN_SPACING_PER_T_E * p.T_e,
             stop: None,
             windup: Windup::Integrating,
             switches_at: (f64::NAN, 0),
+            samples: Cell::new(StepSamples::NONE),
             p,
             s,
             inputs,
@@ -524,7 +568,7 @@ impl OdeSystem for PlantOde {
         if !self.travelling_wave() {
             return self.s.max_step;
         }
-        let cap = self.p.T_e.min(self.s.max_step);
+        let cap = (WAVE_STEP_PER_T_E * self.p.T_e).min(self.s.max_step);
         match self.pending.iter().find(|&&b| b > t + break_tolerance(t)) {
             Some(&b) => cap.min(b - t),
             None => cap,
@@ -577,6 +621,51 @@ impl OdeSystem for PlantOde {
         };
     }
 
+    /// The history's interpolation error over this step, estimated where it
+    /// is largest between the samples `accept` records: the wave there from
+    /// the dense output against the polynomial through the step's samples
+    /// (one degree lower and off-centre, so an overestimate of the history's
+    /// centred quintic).
+    fn recorded_error(&self, step: &dyn DenseOutput, atol: f64, rtol: f64) -> f64 {
+        if !self.travelling_wave() {
+            return 0.0;
+        }
+        let (t0, h) = (step.t0(), step.h());
+        let n = step.x1().len();
+        let mut x = [0.0; NX_MAX];
+        let mut wave = |s: f64| {
+            let theta = s / WAVE_SAMPLES_PER_STEP as f64;
+            step.eval(theta, &mut x[..n]);
+            self.waves_leaving(t0 + theta * h, &x[..n])
+        };
+        let nodes: [[f64; 2]; WAVE_SAMPLES_PER_STEP + 1] = std::array::from_fn(|k| wave(k as f64));
+        let mut x1 = [0.0; NX_MAX];
+        x1[..n].copy_from_slice(step.x1());
+        self.samples.set(StepSamples {
+            t0,
+            h,
+            x1,
+            waves: nodes,
+        });
+        let s = CHECK_AT;
+        let direct = wave(s);
+        let mut interpolated = [0.0; 2];
+        for (j, vj) in nodes.iter().enumerate() {
+            let w: f64 = (0..nodes.len())
+                .filter(|&m| m != j)
+                .map(|m| (s - m as f64) / (j as f64 - m as f64))
+                .product();
+            for (o, v) in interpolated.iter_mut().zip(vj) {
+                *o += w * v;
+            }
+        }
+        direct
+            .iter()
+            .zip(interpolated)
+            .map(|(d, i)| (d - i).abs() / (atol + rtol * d.abs()))
+            .fold(0.0, f64::max)
+    }
+
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
         let (t0, h) = (step.t0(), step.h());
         if let Some(reason) = self.check(t0 + h, step.x1()) {
@@ -592,9 +681,10 @@ impl OdeSystem for PlantOde {
                 .is_some_and(|&b| b <= t1 + break_tolerance(t1));
             let n = step.x1().len();
             let mut x = [0.0; NX_MAX];
+            let cached = self.samples.replace(StepSamples::NONE);
+            let cached = cached.of(step).then_some(cached.waves);
             for i in 1..=WAVE_SAMPLES_PER_STEP {
                 let theta = i as f64 / WAVE_SAMPLES_PER_STEP as f64;
-                step.eval(theta, &mut x[..n]);
                 let t = t0 + theta * h;
                 let last = i == WAVE_SAMPLES_PER_STEP && at_break;
                 if !last
@@ -605,7 +695,13 @@ impl OdeSystem for PlantOde {
                 {
                     continue;
                 }
-                let waves = self.waves_leaving(t, &x[..n]);
+                let waves = match cached {
+                    Some(w) => w[i],
+                    None => {
+                        step.eval(theta, &mut x[..n]);
+                        self.waves_leaving(t, &x[..n])
+                    }
+                };
                 self.waves.push(t, waves);
             }
             if at_break {

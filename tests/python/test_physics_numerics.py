@@ -1,6 +1,7 @@
 """Integrator checks through the FMU (docs/model.md §7): RK4's order, the
 adaptive tolerance, and independence of the communication step."""
 
+import functools
 import time
 
 import numpy as np
@@ -30,25 +31,41 @@ def test_rk4_fourth_order(fmu_path):
     assert all(3.5 < p < 4.5 for p in orders), f"errors {errs}, observed orders {orders}"
 
 
-@pytest.mark.parametrize("max_step", [
-    0.005,
-    pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=(
-        "known limitation (docs/model.md §15.1): the wave "
-        "history's interpolation error is not under the step-size control, so with long "
-        "steps it sets a floor (~3e-5 in h at max_step = 0.1) that the tolerance does not move"))),
-])
+S1_WAVE = dict(names=MAIN, stop=100.0, dt=0.1, inputs=dict(P_g=0.9, omega_ref=1.0), events={50: dict(P_g=0.5)})
+
+
+@functools.lru_cache(maxsize=1)
+def s1_wave_converged(fmu_path):
+    """S1-like (P_g 0.9 -> 0.5 at 5 s; rate limit active, vanes stay off
+    g_min), Euler + travelling wave, at max_step 0.5 ms and tolerance 1e-13:
+    its own error (~1e-11 against 1 ms at the same tolerance) is far below
+    the bounds checked against it."""
+    return simulate(fmu_path, params=dict(EULER_WAVE, max_step=5e-4), tolerance=1e-13, **S1_WAVE)[1]
+
+
+@pytest.mark.parametrize("max_step", [0.005, 0.1])
 def test_adaptive_tolerance_controls_error(fmu_path, max_step):
-    """S2-like (P_g 0.9 -> 0.5 at 5 s; rate limit active, vanes stay off
-    g_min), Euler + travelling wave: tolerances 1e-8 and 1e-10 agree within
-    1e-7. With the default max_step = 0.005 the steps sit at the cap and the
-    tolerance hardly matters; with max_step = 0.1 the tolerance must
-    control the error on its own."""
-    run = dict(names=MAIN, stop=100.0, dt=0.1, params=dict(EULER_WAVE, max_step=max_step),
-               inputs=dict(P_g=0.9, omega_ref=1.0), events={50: dict(P_g=0.5)})
-    _, a = simulate(fmu_path, tolerance=1e-8, **run)
-    _, b = simulate(fmu_path, tolerance=1e-10, **run)
-    diffs = {k: float(np.abs(a[k] - b[k]).max()) for k in MAIN}
-    assert max(diffs.values()) < 1e-7, f"|tol 1e-8 - tol 1e-10| per output: {diffs}"
+    """At tolerance 1e-10 the travelling wave is within 1e-7 of the converged
+    run, whether the steps are capped short (5 ms) or left to the tolerance
+    (0.1 s): the wave history's interpolation error is part of the step's
+    error estimate (docs/model.md §15.1)."""
+    ref = s1_wave_converged(fmu_path)
+    _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=1e-10, **S1_WAVE)
+    diffs = {k: float(np.abs(run[k] - ref[k]).max()) for k in MAIN}
+    assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol 1e-10 - converged| per output: {diffs}"
+
+
+@pytest.mark.parametrize("max_step", [0.02, 0.1])
+def test_wave_error_follows_the_tolerance(fmu_path, max_step):
+    """Against the converged run, every 100x tighter tolerance (1e-8, 1e-10,
+    1e-12) cuts the travelling wave's largest error at least 10x, down to
+    below 1e-8: no floor set by the step."""
+    ref = s1_wave_converged(fmu_path)
+    errs = []
+    for tol in (1e-8, 1e-10, 1e-12):
+        _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=tol, **S1_WAVE)
+        errs.append(max_diff(run, ref))
+    assert all(a > 10 * b for a, b in zip(errs, errs[1:])) and errs[-1] < 1e-8, f"errors {errs}"
 
 
 @pytest.mark.parametrize("penstock", ["rigid", "travelling_wave"])

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{60d32f27-c3e0-2127-2a42-130e96ffa50e}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{4765e93a-50aa-1f29-ad96-ea42213b355a}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -65,8 +65,8 @@
     <ScalarVariable name="tanh_order" valueReference="4" description="Order n of the lumped tanh penstock (2n+2 states)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="8" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="max_step" valueReference="5" description="Internal step of RK4; upper bound of the adaptive step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" max="1.0" start="0.005"/>
+    <ScalarVariable name="max_step" valueReference="5" description="Upper bound of the internal step; the tolerance sets the accuracy, so this need not be small (RK4 steps at rk4_step)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1.0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="Q_R" valueReference="6" description="Plant rated flow (base of q)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/s" min="0.001" max="1000000.0" start="170.0"/>
@@ -403,6 +403,9 @@
     </ScalarVariable>
     <ScalarVariable name="omega_set" valueReference="117" description="Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2" causality="output" initial="calculated">
       <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="rk4_step" valueReference="118" description="Fixed internal step of the RK4 solver (solver = 2, which does not read max_step)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1.0" start="0.005"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

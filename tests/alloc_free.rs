@@ -138,9 +138,9 @@ fn s2_allocations(
         );
         // RK4 at 2 ms: at the default 5 ms the fastest lumped tanh mode of
         // order 8 lies outside its stability region and is refused.
-        let max_step = if solver == 2 { 0.002 } else { 0.005 };
-        let (rvrs, rvals) = ([Var::P_g as u32, Var::max_step as u32], [0.9, max_step]);
-        assert_eq!(ex::fmi2SetReal(c, rvrs.as_ptr(), 2, rvals.as_ptr()), 0);
+        let (rvrs, rvals) = ([Var::P_g as u32, Var::rk4_step as u32], [0.9, 0.002]);
+        let n = if solver == 2 { 2 } else { 1 };
+        assert_eq!(ex::fmi2SetReal(c, rvrs.as_ptr(), n, rvals.as_ptr()), 0);
         assert_eq!(ex::fmi2ExitInitializationMode(c), 0);
         let dt = 0.01;
         let steps = (seconds / dt).round() as usize;

@@ -45,10 +45,11 @@ fuzz_target!(|data: &[u8]| {
         for _ in 0..n {
             let v = vars[b.below(vars.len())];
             let mut x = value_for(&mut b, v);
-            // max_step down to its declared 1e-6 is valid but costs 1e6
-            // internal steps per second (seconds per input under ASan): the
-            // fuzzer's time goes to other inputs. Bad values of it still go in.
-            if v.name == "max_step" && (1e-6..1e-3).contains(&x) {
+            // max_step or rk4_step down to their declared 1e-6 is valid but
+            // costs 1e6 internal steps per second (seconds per input under
+            // ASan): the fuzzer's time goes to other inputs. Bad values of
+            // them still go in.
+            if (v.name == "max_step" || v.name == "rk4_step") && (1e-6..1e-3).contains(&x) {
                 x = 1e-3;
             }
             if set(c, v, x) == ERROR {

@@ -211,6 +211,7 @@ impl Values {
                 _ => SolverChoice::Rk4,
             },
             max_step: self.v(Var::max_step),
+            rk4_step: self.v(Var::rk4_step),
         }
     }
 

@@ -202,7 +202,7 @@ variables! {
     shaft_model => structural(1, 1, 2, "Shaft: 1 internal (inertia in the FMU), 2 external (input omega_shaft)");
     solver => structural(1, 1, 2, "Integrator: 1 adaptive Dormand-Prince 5(4), 2 fixed-step RK4");
     tanh_order => structural(1, 1, TANH_ORDER_MAX as i32, "Order n of the lumped tanh penstock (2n+2 states)");
-    max_step => fixed(0.005, 1e-6, 1.0, "s", "Internal step of RK4; upper bound of the adaptive step");
+    max_step => fixed(0.01, 1e-6, 1.0, "s", "Upper bound of the internal step; the tolerance sets the accuracy, so this need not be small (RK4 steps at rk4_step)");
     // Bases (docs/model.md §1).
     Q_R => fixed(170.0, 1e-3, BIG, "m3/s", "Plant rated flow (base of q)");
     H_R => fixed(425.0, 1e-3, BIG, "m", "Plant rated head (base of h)");
@@ -328,4 +328,5 @@ variables! {
     omega_ref_rate => tunable(0.01, 1e-6, 10.0, "1/s", "Rate limit of the best-efficiency speed reference (speed_reference = 2)");
     omega_best => output("1", "Speed of best efficiency of the steady state at the present P_g and h_0 (pu of n_R)");
     omega_set => output("1", "Speed reference the governor uses: omega_ref, or the rate-limited omega_best with speed_reference = 2");
+    rk4_step => fixed(0.005, 1e-6, 1.0, "s", "Fixed internal step of the RK4 solver (solver = 2, which does not read max_step)");
 }

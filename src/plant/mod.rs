@@ -176,8 +176,23 @@ pub struct Structure {
     pub shaft: ShaftModel,
     pub speed_reference: SpeedReference,
     pub solver: SolverChoice,
-    /// RK4 step, and upper bound of the adaptive step (s).
+    /// Upper bound of every internal step (s): not needed for accuracy
+    /// (the tolerance controls the error, the wave history included).
     pub max_step: f64,
+    /// The fixed step of RK4 (s), in place of `max_step`: a fixed step must
+    /// stay short for stability and accuracy, whatever bounds the adaptive one.
+    pub rk4_step: f64,
+}
+
+impl Structure {
+    /// The longest internal step the solver takes: RK4's fixed step, or the
+    /// bound of the adaptive one.
+    pub fn step_bound(&self) -> f64 {
+        match self.solver {
+            SolverChoice::Rk4 => self.rk4_step,
+            SolverChoice::Adaptive { .. } => self.max_step,
+        }
+    }
 }
 
 impl Default for Structure {
@@ -188,7 +203,8 @@ impl Default for Structure {
             shaft: ShaftModel::Internal,
             speed_reference: SpeedReference::Input,
             solver: SolverChoice::Adaptive { tol: 1e-6 },
-            max_step: 0.005,
+            max_step: 0.01,
+            rk4_step: 0.005,
         }
     }
 }
@@ -235,6 +251,13 @@ impl Structure {
         }
         if self.turbine == TurbineModel::Linearised {
             add(&["h_0"], "the Linearised turbine has no head");
+        }
+        match self.solver {
+            SolverChoice::Rk4 => add(&["max_step"], "RK4 takes the fixed step rk4_step"),
+            SolverChoice::Adaptive { .. } => add(
+                &["rk4_step"],
+                "only the RK4 solver (solver = 2) has a fixed step",
+            ),
         }
         if self.speed_reference == SpeedReference::Input {
             add(
@@ -298,6 +321,7 @@ impl Parameters {
             ("xi", self.xi),
             ("alpha_1R", self.alpha_1R),
             ("max_step", s.max_step),
+            ("rk4_step", s.rk4_step),
         ];
         for (name, v) in strictly_positive {
             if !(v > 0.0 && v.is_finite()) {

@@ -99,8 +99,8 @@ impl Simulator {
         match rk4_unstable_mode(&jac, h) {
             None => Ok(()),
             Some(m) => Err(format!(
-                "max_step = {h} s is too long for the fixed-step RK4 solver at this operating point: \
-                 the decaying mode at lambda = {:.1} {:+.1}i 1/s would grow; use max_step <= {:.3e} s \
+                "rk4_step = {h} s is too long for the fixed-step RK4 solver at this operating point: \
+                 the decaying mode at lambda = {:.1} {:+.1}i 1/s would grow; use rk4_step <= {:.3e} s \
                  or the adaptive solver (solver = 1)",
                 m.lambda.re, m.lambda.im, m.h_stable
             )),
@@ -127,7 +127,7 @@ impl Simulator {
             SolverChoice::Adaptive { tol } => {
                 Solver::Adaptive(Dopri5::new(n, tol, tol, s.max_step))
             }
-            SolverChoice::Rk4 => Solver::Fixed(Rk4::new(n, s.max_step)),
+            SolverChoice::Rk4 => Solver::Fixed(Rk4::new(n, s.rk4_step)),
         };
         Ok(Simulator {
             ode,

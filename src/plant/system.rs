@@ -50,8 +50,9 @@ const WAVE_STEP_PER_T_E: f64 =
 /// polynomial through the step's samples errs most.
 const CHECK_AT: f64 = 1.5;
 
-/// How much shorter than max_step the internal steps may be, on average over
-/// the history's span, before the preallocated history would have to grow.
+/// How much shorter than the planned step (see `PlantOde::new`) the internal
+/// steps may be, on average over the history's span, before the
+/// preallocated history would have to grow.
 const HISTORY_STEP_MARGIN: f64 = 8.0;
 
 /// Closest spacing of two history samples, per wave travel time; kinks
@@ -175,15 +176,16 @@ impl PlantOde {
             _ => None,
         };
         // The history spans 2*T_e (the delay line's horizon below). The
-        // adaptive steps shrink below max_step in transients, so room is
-        // made for steps down to max_step/HISTORY_STEP_MARGIN on average:
-        // the history then does not grow, and fmi2DoStep does not allocate
+        // adaptive steps follow the tolerance, far below max_step in
+        // transients, so room is made for steps down to
+        // min(step bound, T_e/16)/HISTORY_STEP_MARGIN on average: the
+        // history then does not grow, and fmi2DoStep does not allocate
         // (tests/alloc_free.rs). Samples closer than MIN_SPACING_PER_T_E*T_e
         // are skipped, so that steps shortened far below any the tolerance
         // asks for (e.g. at a located switch) cannot make it grow without
         // bound; the history is exact to far below any tolerance at that
         // spacing.
-        let finest = s.max_step.min(p.T_e) / HISTORY_STEP_MARGIN;
+        let finest = s.step_bound().min(p.T_e / 16.0) / HISTORY_STEP_MARGIN;
         let capacity = WAVE_SAMPLES_PER_STEP * ((2.0 * p.T_e / finest).ceil() as usize + 8);
         PlantOde {
             euler: Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma),
@@ -566,9 +568,9 @@ impl OdeSystem for PlantOde {
 
     fn max_step(&self, t: f64) -> f64 {
         if !self.travelling_wave() {
-            return self.s.max_step;
+            return self.s.step_bound();
         }
-        let cap = (WAVE_STEP_PER_T_E * self.p.T_e).min(self.s.max_step);
+        let cap = (WAVE_STEP_PER_T_E * self.p.T_e).min(self.s.step_bound());
         match self.pending.iter().find(|&&b| b > t + break_tolerance(t)) {
             Some(&b) => cap.min(b - t),
             None => cap,

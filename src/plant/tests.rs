@@ -27,11 +27,8 @@ fn structures() -> Vec<Structure> {
                     turbine,
                     penstock,
                     solver,
-                    max_step: if solver == SolverChoice::Rk4 {
-                        0.002
-                    } else {
-                        0.005
-                    },
+                    max_step: 0.005,
+                    rk4_step: 0.002,
                     ..Structure::default()
                 });
             }
@@ -297,16 +294,16 @@ fn rk4_refuses_a_step_it_cannot_keep_stable() {
         turbine: TurbineModel::Ieee,
         penstock: PenstockModel::LumpedTanh(8),
         solver: SolverChoice::Rk4,
-        max_step: 0.005,
+        rk4_step: 0.005,
         ..Structure::default()
     };
     let e = Simulator::new(Parameters::default(), s, Inputs::default(), 0.0).unwrap_err();
     assert!(
-        e.contains("max_step = 0.005") && e.contains("adaptive"),
+        e.contains("rk4_step = 0.005") && e.contains("adaptive"),
         "{e}"
     );
     let ok = Structure {
-        max_step: 0.004,
+        rk4_step: 0.004,
         ..s
     };
     assert!(Simulator::new(Parameters::default(), ok, Inputs::default(), 0.0).is_ok());

@@ -23,9 +23,9 @@ def test_rk4_fourth_order(fmu_path):
     at 0.2 s (a multiple of every step) to adaptive at 1e-12, whose own error
     (~3e-15 against 1e-13) is far below RK4's smallest (~4e-13)."""
     run = dict(names=MAIN, stop=40.0, dt=0.2, inputs=dict(P_g=0.6, omega_ref=1.0), events={0: dict(P_g=0.62)})
-    _, ref = simulate(fmu_path, params=dict(EULER_RIGID, solver=ADAPTIVE), tolerance=1e-12, **run)
+    _, ref = simulate(fmu_path, params=dict(EULER_RIGID, solver=ADAPTIVE, max_step=0.005), tolerance=1e-12, **run)
     steps = [0.04, 0.02, 0.01, 0.005]
-    errs = [max_diff(simulate(fmu_path, params=dict(EULER_RIGID, solver=RK4, max_step=h), **run)[1], ref)
+    errs = [max_diff(simulate(fmu_path, params=dict(EULER_RIGID, solver=RK4, rk4_step=h), **run)[1], ref)
             for h in steps]
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert all(3.5 < p < 4.5 for p in orders), f"errors {errs}, observed orders {orders}"

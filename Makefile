@@ -58,10 +58,12 @@ model-description: fmu
 # Benchmarks (docs/performance.md; not part of `make test`): criterion micro-benchmarks,
 # the Rust FMI host, scipy and FMPy side by side; report in target/bench/report.md.
 .PHONY: bench
+# BASELINE=path/to/VSHP.fmu (e.g. one built from an earlier commit) adds S2
+# with that FMU, timed in the same run, to the report.
 bench: venv fmu
 	cargo bench --bench plant
-	cargo bench --bench fmu_host
-	$(PY) scripts/bench_report.py --fmu $(FMU) --out target/bench/report.md
+	VSHP_BASELINE_FMU=$(BASELINE) cargo bench --bench fmu_host
+	$(PY) scripts/bench_report.py --fmu $(FMU) $(if $(BASELINE),--baseline $(BASELINE)) --out target/bench/report.md
 
 # Robustness (docs/robustness.md), part of `make test`: bounded
 # libFuzzer runs (FUZZ_SECONDS per target, default 60), a 6 h soak alone in

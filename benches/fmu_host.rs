@@ -10,6 +10,9 @@
 //!
 //! Run: `cargo bench --bench fmu_host` (after `cargo build --release`, which
 //! packages the FMU), or `make bench`. VSHP_BENCH_QUICK=1 shortens it.
+//! VSHP_BASELINE_FMU=path/to/VSHP.fmu also times S2 (Euler + travelling
+//! wave, defaults) with that FMU through the same dlopen host, alternating
+//! runs with this one, so that a change is measured in one run.
 
 mod common;
 
@@ -138,7 +141,7 @@ fn main() {
     let reps = if quick { 1 } else { 5 };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let fmu = root.join("target/fmu/VSHP.fmu");
-    let (so, fmu_guid) = unpack_fmu(&fmu);
+    let (so, fmu_guid) = unpack_fmu(&fmu, "current");
     let hosts = [
         ("dlopen", Api::dlopen(&so), fmu_guid.clone()),
         ("rlib", Api::rlib(), rlib_guid()),
@@ -291,6 +294,32 @@ fn main() {
         }
     }
     json.push_str("\n  ],\n");
+
+    // 4. Against a baseline FMU, if given.
+    if let Some(base) = std::env::var_os("VSHP_BASELINE_FMU").filter(|b| !b.is_empty()) {
+        let (base_so, base_guid) = unpack_fmu(Path::new(&base), "baseline");
+        let base_api = Api::dlopen(&base_so);
+        let (_, api, guid) = &hosts[0];
+        let (mut now, mut before) = (Vec::new(), Vec::new());
+        for _ in 0..reps.max(5) {
+            now.push(s2_wall(*api, guid, Config::EULER_WAVE));
+            before.push(s2_wall(base_api, &base_guid, Config::EULER_WAVE));
+        }
+        let (now, before) = (median(&mut now), median(&mut before));
+        println!(
+            "\nS2 euler/wave/adaptive, dlopen: this FMU {:.1} ms, baseline {} {:.1} ms: {:.2}x less time",
+            now * 1e3,
+            Path::new(&base).display(),
+            before * 1e3,
+            before / now
+        );
+        let _ = writeln!(
+            json,
+            "  \"baseline\": {{\"fmu\": {:?}, \"s2_wall_s\": {before:.6}, \"current_s2_wall_s\": {now:.6}}},",
+            Path::new(&base).display().to_string()
+        );
+        let _ = std::fs::remove_file(&base_so);
+    }
     let _ = writeln!(json, "  \"timer_overhead_ns\": {overhead:.1}\n}}");
     let out = root.join("target/bench/rust_host.json");
     std::fs::write(&out, json).expect("write rust_host.json");

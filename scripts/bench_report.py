@@ -18,6 +18,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_fmpy  # noqa: E402
 import bench_scipy  # noqa: E402
+import bench_steps  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -51,10 +52,32 @@ def verdict(ok):
     return "MET" if ok else "MISSED"
 
 
+def baseline(out, rust, fmu, base):
+    """S2 (Euler + travelling wave, defaults, 10 ms communication steps)
+    with this FMU and a baseline: internal steps, and the time through the
+    dlopen Rust host (median of alternating runs, cargo bench --bench fmu_host)."""
+    b = rust.get("baseline")
+    if b is None or Path(b["fmu"]).resolve() != Path(base).resolve():
+        sys.exit(f"target/bench/rust_host.json has no timing of {base}: run "
+                 f"VSHP_BASELINE_FMU={base} cargo bench --bench fmu_host (make bench BASELINE={base})")
+    steps = {k: bench_steps.s2_steps(f) for k, f in (("now", fmu), ("before", base))}
+    wall = {"now": b["current_s2_wall_s"], "before": b["s2_wall_s"]}
+    out(f"\n## S2 before and after: baseline {base} vs {fmu}")
+    out("Euler + travelling wave, defaults, 300 s in 10 ms communication steps, through the dlopen Rust host.")
+    out("| | internal steps | S2 time | per simulated second |")
+    out("|---|---|---|---|")
+    for k, name in (("before", "baseline"), ("now", "this FMU")):
+        out(f"| {name} | {steps[k]} | {wall[k] * 1e3:.1f} ms | {wall[k] / 300.0 * 1e3:.3f} ms |")
+    out(f"| ratio baseline / this | {steps['before'] / steps['now']:.2f}x | {wall['before'] / wall['now']:.2f}x | "
+        f"{wall['before'] / wall['now']:.2f}x |")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fmu", default=str(ROOT / "target/fmu/VSHP.fmu"))
     ap.add_argument("--out", default=str(ROOT / "target/bench/report.md"))
+    ap.add_argument("--baseline", help="an earlier VSHP.fmu: S2 steps and time side by side "
+                    "(its time comes from `VSHP_BASELINE_FMU=... cargo bench --bench fmu_host`)")
     a = ap.parse_args()
     rust = json.loads((ROOT / "target/bench/rust_host.json").read_text())
     dostep = {(d["config"], d["host"]): d for d in rust["dostep"]}
@@ -62,6 +85,9 @@ def main():
     lines = []
     out = lines.append
     out(f"load average at report time: {os.getloadavg()[0]:.2f} (2 cores)")
+
+    if a.baseline:
+        baseline(out, rust, a.fmu, a.baseline)
 
     # scipy vs Rust
     sp = bench_scipy.run_s2()

@@ -92,7 +92,7 @@ impl Api {
 
 /// The FMU's binary and GUID, extracted from target/fmu/VSHP.fmu into
 /// target/bench/.
-pub fn unpack_fmu(fmu: &Path) -> (PathBuf, String) {
+pub fn unpack_fmu(fmu: &Path, tag: &str) -> (PathBuf, String) {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).expect("open the FMU"))
         .expect("FMU is a zip");
     let mut xml = String::new();
@@ -113,7 +113,7 @@ pub fn unpack_fmu(fmu: &Path) -> (PathBuf, String) {
         .expect("read the binary");
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench");
     std::fs::create_dir_all(&dir).expect("target/bench");
-    let path = dir.join(format!("VSHP-{}.so", std::process::id()));
+    let path = dir.join(format!("VSHP-{tag}-{}.so", std::process::id()));
     std::fs::write(&path, so).expect("write the binary");
     (path, guid)
 }

@@ -52,6 +52,31 @@ def test_serialized_state_into_a_fresh_instance(make_slave, vr, outputs):
     fresh.freeFMUstate(restored)
 
 
+def test_long_steps_continue_bit_for_bit_after_restore(make_slave, vr, outputs):
+    """With max_step 0.1 s the tolerance chooses the steps, rejecting some
+    for the wave history's error: a state saved mid-transient continues in a
+    fresh instance exactly as the original (the history and the step size
+    are in the state; nothing the rejected steps left behind is)."""
+    runs = []
+    for name in ("a", "b"):
+        s = make_slave(name)
+        s.start(inputs={vr["P_g"]: 0.5, vr["max_step"]: 0.1})
+        runs.append(s)
+    a, b = runs
+    t, _ = a.run(0.0, 5.0, outputs)
+    a.setReal([vr["P_g"]], [0.9])
+    t, _ = a.run(t, 3.0, outputs)
+    state = a.getFMUstate()
+    data = a.serializeFMUstate(state)
+    a.freeFMUstate(state)
+    _, first = a.run(t, 10.0, outputs)
+    restored = b.deSerializeFMUstate(data)
+    b.setFMUstate(restored)
+    b.freeFMUstate(restored)
+    _, again = b.run(t, 10.0, outputs)
+    assert again == first
+
+
 def corrupt(data, how):
     data = bytearray(data)
     if how == "garbage":

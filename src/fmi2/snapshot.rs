@@ -9,7 +9,8 @@ use super::state_machine::State;
 
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
 /// Raised whenever the form of the bytes changes (2: the model bytes may
-/// carry more of the model's state; 3: the parameter opening_qs), so an
+/// carry more of the model's state; 3: the parameters opening_qs and
+/// rk4_step, and a wave history read by another interpolation), so an
 /// older state is refused, not misread.
 const VERSION: u32 = 3;
 

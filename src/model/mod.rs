@@ -217,6 +217,7 @@ impl Values {
             },
             max_step: self.v(Var::max_step),
             opening_qs: self.v(Var::opening_qs),
+            rk4_step: self.v(Var::rk4_step),
         }
     }
 

@@ -1215,14 +1215,7 @@ fn state_in_the_fatal_state_is_refused() {
         "layout: the StepComplete code after the GUID"
     );
     bytes[code] = 6;
-    fix_checksum(&mut bytes);
-    let mut g = Fmu::new();
-    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
-    assert!(
-        g.last_message().contains("unknown state code"),
-        "{}",
-        g.last_message()
-    );
+    refused_with_checksum_fixed(&mut bytes, "unknown state code");
 }
 
 /// An input's value and ramp, each finite, that overflow together at the
@@ -1247,14 +1240,7 @@ fn state_whose_input_ramp_overflows_is_refused() {
     );
     put(&mut bytes, ramps + 16, 1e308);
     put(&mut bytes, ramps + 40, -1e10);
-    fix_checksum(&mut bytes);
-    let mut g = Fmu::new();
-    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
-    assert!(
-        g.last_message().contains("input omega_shaft = inf"),
-        "{}",
-        g.last_message()
-    );
+    refused_with_checksum_fixed(&mut bytes, "input omega_shaft = inf");
 }
 
 /// A tolerance below 1e-14 is raised to it (the integrator cannot meet a
@@ -1283,14 +1269,7 @@ fn tolerance_below_its_floor_is_raised_and_refused_in_a_state() {
     let tol = f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
     assert_eq!(tol, 1e-14, "layout: the tolerance after the values");
     bytes[at..at + 8].copy_from_slice(&5e-26f64.to_le_bytes());
-    fix_checksum(&mut bytes);
-    let mut g = Fmu::new();
-    assert_eq!(g.deserialize(&bytes).err(), Some(ERROR));
-    assert!(
-        g.last_message().contains("tolerance 5e-26"),
-        "{}",
-        g.last_message()
-    );
+    refused_with_checksum_fixed(&mut bytes, "tolerance 5e-26");
 }
 
 /// A plant far stiffer than its max_step suggests (a 0.13 ms wave travel
@@ -1325,4 +1304,13 @@ fn stiff_plant_discards_a_long_step_and_takes_short_ones() {
         t += 5e-4;
     }
     f.free_state(before);
+}
+
+/// `bytes` with its checksum recomputed are refused by a fresh instance,
+/// with a message that contains `why`.
+fn refused_with_checksum_fixed(bytes: &mut [u8], why: &str) {
+    fix_checksum(bytes);
+    let mut g = Fmu::new();
+    assert_eq!(g.deserialize(bytes).err(), Some(ERROR));
+    assert!(g.last_message().contains(why), "{}", g.last_message());
 }

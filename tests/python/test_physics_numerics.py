@@ -43,16 +43,30 @@ def s1_wave_converged(fmu_path):
     return simulate(fmu_path, params=dict(EULER_WAVE, max_step=5e-4), tolerance=1e-13, **S1_WAVE)[1]
 
 
-@pytest.mark.parametrize("max_step", [0.005, 0.1])
+ERRATIC = (
+    "with steps of 10 ms and more the error in h at tolerances near 1e-10 is erratic: "
+    "2e-8 .. 4e-7 for tolerances 0.8e-10 .. 1.25e-10 (the converged run is good to 1e-11, and "
+    "a load step without any limiter gives the same); likely the one-sided stencils at the "
+    "history breaks of the tracked wave kinks, which recur every T_e (docs/model.md §15.1)"
+)
+
+
+@pytest.mark.parametrize("max_step", [
+    0.005,
+    pytest.param(0.01, marks=pytest.mark.xfail(strict=True, reason=ERRATIC)),
+    pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=ERRATIC)),
+])
 def test_adaptive_tolerance_controls_error(fmu_path, max_step):
-    """At tolerance 1e-10 the travelling wave is within 1e-7 of the converged
-    run, whether the steps are capped short (5 ms) or left to the tolerance
-    (0.1 s): the wave history's interpolation error is part of the step's
-    error estimate (docs/model.md §15.1)."""
+    """At tolerances around 1e-10 the travelling wave is within 1e-7 of the
+    converged run, whether the steps are capped short or left to the
+    tolerance: the wave history's interpolation error is part of the step's
+    error estimate (docs/model.md §15.1). Several tolerances, because a
+    single one can pass by the luck of where the steps fall."""
     ref = s1_wave_converged(fmu_path)
-    _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=1e-10, **S1_WAVE)
-    diffs = {k: float(np.abs(run[k] - ref[k]).max()) for k in MAIN}
-    assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol 1e-10 - converged| per output: {diffs}"
+    for tol in (0.8e-10, 1e-10, 1.25e-10):
+        _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=tol, **S1_WAVE)
+        diffs = {k: float(np.abs(run[k] - ref[k]).max()) for k in MAIN}
+        assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol {tol} - converged| per output: {diffs}"
 
 
 @pytest.mark.parametrize("max_step", [0.02, 0.1])

@@ -12,7 +12,7 @@ travelling wave and the rigid penstock, through the FMU (Co-Simulation,
   smallest threshold, the limit (the distances shrink like the threshold
   squared, so the smallest one is converged far below the other rows);
 - the FMU with every default (tolerance 1e-6, adaptive solver) and with RK4
-  (its threshold raised to max_step/T, §7.3) against that limit, with the
+  (its threshold raised to rk4_step/T, §7.3) against that limit, with the
   wall time of each run (and, with --baseline, an other FMU's default run).
 
 IEEE on the travelling wave has an algebraic flow and no threshold: its
@@ -70,7 +70,7 @@ def study(fmu, turbine, penstock, t_end=T_END, thresholds=THRESHOLDS, baseline=N
     y, s = s2(fmu, turbine, penstock, t_end=t_end)
     rows.append(dict(run="default (tol 1e-6)", seconds=s, **distance(y, limit)))
     y, s = s2(fmu, turbine, penstock, t_end=t_end, solver=RK4)
-    rows.append(dict(run="RK4, max_step 5 ms", seconds=s, **distance(y, limit)))
+    rows.append(dict(run="RK4, rk4_step 5 ms", seconds=s, **distance(y, limit)))
     if baseline:
         y, s = s2(baseline, turbine, penstock, t_end=t_end)
         rows.append(dict(run="baseline FMU, default", seconds=s, **distance(y, limit)))

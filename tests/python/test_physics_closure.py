@@ -97,7 +97,7 @@ def test_closure_below_a_lowered_upper_limit(fmu_path):
 
 @pytest.mark.parametrize("turbine", ["euler", "ieee"])
 def test_rk4_closure(fmu_path, turbine):
-    """RK4 raises the threshold to max_step/T (4.1e-3 for Euler on the
+    """RK4 raises the threshold to rk4_step/T (4.1e-3 for Euler on the
     travelling wave, 5 ms). Measured against the limit: at most 1e-5 in
     omega, P_m and g, and 7.8e-5 (Euler) and 9.7e-5 (IEEE, rigid) in h,
     which is held to 2e-4 (docs/model.md §4.5)."""

@@ -45,9 +45,9 @@ def s1_wave_converged(fmu_path):
 
 ERRATIC = (
     "with steps of 10 ms and more the error in h at tolerances near 1e-10 is erratic: "
-    "2e-8 .. 4e-7 for tolerances 0.8e-10 .. 1.25e-10 (the converged run is good to 1e-11, and "
-    "a load step without any limiter gives the same); likely the one-sided stencils at the "
-    "history breaks of the tracked wave kinks, which recur every T_e (docs/model.md §15.1)"
+    "2e-8 .. 4e-7 for tolerances 0.8e-10 .. 1.25e-10, as isolated spikes at output points "
+    "4-25 ms after a wave kink's arrival while the states stay within 4e-9 "
+    "(docs/model.md §15.1, What remains)"
 )
 
 

@@ -259,21 +259,27 @@ impl DenseOutput for Dense<'_> {
 }
 
 /// Size of the next internal step from `t` with proposal `h <= cap`, so that
-/// steps never cross `t_end` and never leave a remainder below 1e-3 of a step.
-/// Returns the step and whether it lands on `t_end`. A remainder slightly
-/// larger than `h` is taken in one slightly stretched step if `cap` allows
-/// it, else in two halves, so `cap` is never exceeded. The landing step is
-/// trimmed by ulps if needed so that `t + step <= t_end` in floating point.
+/// steps never cross `t_end` and never leave a remainder below 1e-3 of a step
+/// the tolerance chose. Returns the step and whether it lands on `t_end`. A
+/// remainder slightly larger than `h` is taken in one slightly stretched step
+/// if `cap` allows it, else in two halves, so `cap` is never exceeded by more
+/// than the rounding of the times (`t_end - t` errs by ulps of `t_end`: a
+/// remainder that is `cap` up to that rounding is one step, not two halves).
+/// When `cap` itself sets the step (a kink's arrival just before `t_end`, say)
+/// the step is `cap`: halving would only meet the same cap again, halving
+/// towards it step after step. The landing step is trimmed by ulps if needed
+/// so that `t + step <= t_end` in floating point.
 pub(super) fn step_to(t: f64, h: f64, cap: f64, t_end: f64) -> (f64, bool) {
     let rem = t_end - t;
-    let lands = rem <= h || (rem < h * (1.0 + 1e-3) && rem <= cap);
+    let rounding = 4.0 * f64::EPSILON * t_end.abs().max(t.abs());
+    let lands = rem <= h || (rem < h * (1.0 + 1e-3) && rem <= cap + rounding);
     if lands {
         let mut hs = rem;
         while t + hs > t_end {
             hs = hs.next_down();
         }
         (hs, true)
-    } else if rem < h * (1.0 + 1e-3) {
+    } else if rem < h * (1.0 + 1e-3) && h < cap {
         (0.5 * rem, false)
     } else {
         (h, false)

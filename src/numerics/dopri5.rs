@@ -488,6 +488,21 @@ mod tests {
         (max_err(&x, &sys.exact(t_end)), sys.dense_err)
     }
 
+    /// A remainder equal to the cap up to the rounding of `t_end - t` is one
+    /// step (it used to be two halves), and a cap just short of `t_end`
+    /// (a kink) is taken whole, not halved towards.
+    #[test]
+    fn step_to_lands_on_a_remainder_equal_to_the_cap() {
+        let (t, t_end, cap) = (200.29, 200.3, 0.01);
+        assert!(t_end - t > cap, "the case needs the rounding");
+        assert_eq!(step_to(t, cap, cap, t_end), (t_end - t, true));
+        let kink = t_end - 1e-9 - t;
+        assert_eq!(step_to(t, kink, kink, t_end), (kink, false));
+        // Below the cap the remainder is still split into two halves.
+        let (h, rem) = (0.004, 0.004 * (1.0 + 5e-4));
+        assert_eq!(step_to(0.0, h, rem * 0.9999, rem), (0.5 * rem, false));
+    }
+
     #[test]
     fn accuracy_scales_with_tolerance() {
         for (dim, t_end) in [(1, 5.0), (2, 4.0 * PI)] {

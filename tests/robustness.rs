@@ -1202,12 +1202,7 @@ fn truncated_and_flipped_states_are_refused() {
 /// `deserialize_state` (fuzz/corpus/deserialize_state/regress-fatal-state-code).
 #[test]
 fn state_in_the_fatal_state_is_refused() {
-    let mut f = Fmu::started(&[]);
-    let mut t = 0.0;
-    f.run(&mut t, 5);
-    let s = f.get_state();
-    let mut bytes = f.serialize(&s);
-    f.free_state(s);
+    let (mut bytes, _) = default_state_after_steps(5);
     let guid = <Model as FmuModel>::GUID.len();
     let code = 8 + 4 + 4 + guid;
     assert_eq!(
@@ -1223,12 +1218,7 @@ fn state_in_the_fatal_state_is_refused() {
 /// fuzz/corpus/deserialize_state/regress-input-ramp-overflow).
 #[test]
 fn state_whose_input_ramp_overflows_is_refused() {
-    let mut f = Fmu::started(&[]);
-    let mut t = 0.0;
-    f.run(&mut t, 5);
-    let s = f.get_state();
-    let mut bytes = f.serialize(&s);
-    f.free_state(s);
+    let (mut bytes, t) = default_state_after_steps(5);
     // The model's bytes end with the rates, then the anchors, of
     // (P_g, omega_ref, omega_shaft); the checksum follows.
     let ramps = bytes.len() - 8 - 48;
@@ -1313,4 +1303,15 @@ fn refused_with_checksum_fixed(bytes: &mut [u8], why: &str) {
     let mut g = Fmu::new();
     assert_eq!(g.deserialize(bytes).err(), Some(ERROR));
     assert!(g.last_message().contains(why), "{}", g.last_message());
+}
+
+/// The serialized state of a default instance after `n` steps, and its time.
+fn default_state_after_steps(n: usize) -> (Vec<u8>, f64) {
+    let mut f = Fmu::started(&[]);
+    let mut t = 0.0;
+    f.run(&mut t, n);
+    let s = f.get_state();
+    let bytes = f.serialize(&s);
+    f.free_state(s);
+    (bytes, t)
 }

@@ -92,6 +92,13 @@ impl<const M: usize> DelayLine<M> {
         }
     }
 
+    /// The newest sample is a break: a step starting there starts at a kink.
+    pub fn newest_is_break(&self) -> bool {
+        self.breaks
+            .back()
+            .is_some_and(|&b| Some(b) == self.newest())
+    }
+
     /// The value at `t`: the first sample's before it, Lagrange
     /// interpolation on the NODES nodes around `t` inside the history (fewer
     /// and lower order only while there are fewer samples), the newest

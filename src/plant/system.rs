@@ -52,6 +52,13 @@ const WAVE_STEP_PER_T_E: f64 =
 /// polynomial through the step's samples errs most.
 const CHECK_AT: f64 = 1.5;
 
+/// Where it is estimated too in a step that starts at a kink: the history
+/// reads the first interval after a kink on a one-sided stencil, and a kink
+/// arriving at the turbine sets off a boundary layer of about a millisecond
+/// in the flow there (its time constant at the runner), which the samples of
+/// a longer step would round off (by 6e-7 at 2.5 ms spacing in S1).
+const CHECK_AFTER_KINK_AT: f64 = 0.5;
+
 /// How much shorter than the planned step (see `PlantOde::new`) the internal
 /// steps may be, on average over the history's span, before the
 /// preallocated history would have to grow.
@@ -703,23 +710,35 @@ impl OdeSystem for PlantOde {
             x1,
             waves: nodes,
         });
-        let s = CHECK_AT;
-        let direct = wave(s);
-        let mut interpolated = [0.0; 2];
-        for (j, vj) in nodes.iter().enumerate() {
-            let w: f64 = (0..nodes.len())
-                .filter(|&m| m != j)
-                .map(|m| (s - m as f64) / (j as f64 - m as f64))
-                .product();
-            for (o, v) in interpolated.iter_mut().zip(vj) {
-                *o += w * v;
+        let after_kink = self.waves.newest_is_break()
+            && self
+                .waves
+                .newest()
+                .is_some_and(|tn| (tn - t0).abs() <= break_tolerance(t0));
+        let mut error_at = |s: f64| {
+            let direct = wave(s);
+            let mut interpolated = [0.0; 2];
+            for (j, vj) in nodes.iter().enumerate() {
+                let w: f64 = (0..nodes.len())
+                    .filter(|&m| m != j)
+                    .map(|m| (s - m as f64) / (j as f64 - m as f64))
+                    .product();
+                for (o, v) in interpolated.iter_mut().zip(vj) {
+                    *o += w * v;
+                }
             }
+            direct
+                .iter()
+                .zip(interpolated)
+                .map(|(d, i)| (d - i).abs() / (atol + rtol * d.abs()))
+                .fold(0.0, f64::max)
+        };
+        let err = error_at(CHECK_AT);
+        if after_kink {
+            err.max(error_at(CHECK_AFTER_KINK_AT))
+        } else {
+            err
         }
-        direct
-            .iter()
-            .zip(interpolated)
-            .map(|(d, i)| (d - i).abs() / (atol + rtol * d.abs()))
-            .fold(0.0, f64::max)
     }
 
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {

@@ -43,27 +43,16 @@ def s1_wave_converged(fmu_path):
     return simulate(fmu_path, params=dict(EULER_WAVE, max_step=5e-4), tolerance=1e-13, **S1_WAVE)[1]
 
 
-ERRATIC = (
-    "with steps of 10 ms and more the error in h at tolerances near 1e-10 is erratic: "
-    "2e-8 .. 4e-7 for tolerances 0.8e-10 .. 1.25e-10, as isolated spikes at output points "
-    "4-25 ms after a wave kink's arrival while the states stay within 4e-9 "
-    "(docs/model.md §15.1, What remains)"
-)
-
-
-@pytest.mark.parametrize("max_step", [
-    0.005,
-    pytest.param(0.01, marks=pytest.mark.xfail(strict=True, reason=ERRATIC)),
-    pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=ERRATIC)),
-])
+@pytest.mark.parametrize("max_step", [0.005, 0.01, 0.1])
 def test_adaptive_tolerance_controls_error(fmu_path, max_step):
     """At tolerances around 1e-10 the travelling wave is within 1e-7 of the
     converged run, whether the steps are capped short or left to the
     tolerance: the wave history's interpolation error is part of the step's
-    error estimate (docs/model.md §15.1). Several tolerances, because a
-    single one can pass by the luck of where the steps fall."""
+    error estimate, just after a kink too (docs/model.md §15.1). Several
+    tolerances, because a single one can pass by the luck of where the steps
+    fall."""
     ref = s1_wave_converged(fmu_path)
-    for tol in (0.8e-10, 1e-10, 1.25e-10):
+    for tol in (0.6e-10, 0.8e-10, 1e-10, 1.25e-10, 1.6e-10):
         _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=tol, **S1_WAVE)
         diffs = {k: float(np.abs(run[k] - ref[k]).max()) for k in MAIN}
         assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol {tol} - converged| per output: {diffs}"

@@ -8,6 +8,7 @@
 //! at both ends) would make an off-centre stencil amplify its own error
 //! from pass to pass, like an off-centre semi-Lagrangian scheme.
 
+use std::cell::Cell;
 use std::collections::VecDeque;
 
 /// Nodes of the interpolating polynomial (even: centred on the interval).
@@ -23,24 +24,37 @@ pub const NODES: usize = 6;
 #[derive(Debug)]
 pub struct DelayLine<const M: usize> {
     horizon: f64,
+    /// Kept contiguous (see `push`), so that reads search and index a plain
+    /// slice.
     samples: VecDeque<(f64, [f64; M])>,
+    /// `inverse_denominators[i]`: 1/prod(t_j - t_m, m != j) of the Lagrange
+    /// weights on the NODES samples from `i`, computed once per sample
+    /// rather than at each of the dozen reads per step.
+    inverse_denominators: VecDeque<[f64; NODES]>,
     /// Sample times across which the history is not smooth: interpolation
     /// never mixes nodes from both sides of one.
     breaks: VecDeque<f64>,
+    /// Where the last read found its place: the reads of a step lie within
+    /// a few samples of each other, so a walk from there beats a binary
+    /// search (whose dependent loads dominated the read).
+    hint: Cell<usize>,
 }
 
 /// A clone keeps the preallocated room (a derived clone would shrink it to
 /// the samples held, and the next pushes would allocate).
 impl<const M: usize> Clone for DelayLine<M> {
     fn clone(&self) -> Self {
-        let mut samples = VecDeque::with_capacity(self.samples.capacity());
-        samples.extend(self.samples.iter().copied());
-        let mut breaks = VecDeque::with_capacity(self.breaks.capacity());
-        breaks.extend(self.breaks.iter().copied());
+        fn copy<T: Copy>(d: &VecDeque<T>) -> VecDeque<T> {
+            let mut out = VecDeque::with_capacity(d.capacity());
+            out.extend(d.iter().copied());
+            out
+        }
         Self {
             horizon: self.horizon,
-            samples,
-            breaks,
+            samples: copy(&self.samples),
+            inverse_denominators: copy(&self.inverse_denominators),
+            breaks: copy(&self.breaks),
+            hint: self.hint.clone(),
         }
     }
 }
@@ -52,13 +66,16 @@ impl<const M: usize> DelayLine<M> {
         Self {
             horizon,
             samples: VecDeque::with_capacity(capacity.max(NODES)),
+            inverse_denominators: VecDeque::with_capacity(capacity.max(NODES)),
             breaks: VecDeque::with_capacity(capacity / NODES + NODES),
+            hint: Cell::new(0),
         }
     }
 
     /// Constant history `value` up to and at `t0`.
     pub fn reset(&mut self, t0: f64, value: [f64; M]) {
         self.samples.clear();
+        self.inverse_denominators.clear();
         self.breaks.clear();
         self.samples.push_back((t0, value));
     }
@@ -82,14 +99,27 @@ impl<const M: usize> DelayLine<M> {
             "non-increasing time {t}"
         );
         self.samples.push_back((t, value));
+        // Moves the samples only when the ring wraps, once per about
+        // capacity - len pushes.
+        self.samples.make_contiguous();
+        if let Some(start) = self.samples.len().checked_sub(NODES) {
+            let d = inverse_denominators(self.nodes(start));
+            self.inverse_denominators.push_back(d);
+        }
         let oldest_needed = t - self.horizon;
         while self.samples.len() > NODES && self.samples[NODES / 2].0 <= oldest_needed {
             self.samples.pop_front();
+            self.inverse_denominators.pop_front();
         }
         let oldest = self.samples[0].0;
         while self.breaks.front().is_some_and(|&b| b < oldest) {
             self.breaks.pop_front();
         }
+    }
+
+    /// The NODES samples from `start`.
+    fn nodes(&self, start: usize) -> &[(f64, [f64; M])] {
+        &self.samples.as_slices().0[start..start + NODES]
     }
 
     /// The newest sample is a break: a step starting there starts at a kink.
@@ -107,28 +137,25 @@ impl<const M: usize> DelayLine<M> {
     /// # Panics
     /// If the history is empty.
     pub fn eval(&self, t: f64) -> [f64; M] {
-        let n = self.samples.len();
-        let (first_t, first) = *self
-            .samples
-            .front()
-            .expect("DelayLine::eval on empty history");
+        let samples = self.samples.as_slices().0;
+        let n = samples.len();
+        let (first_t, first) = *samples.first().expect("DelayLine::eval on empty history");
         if t <= first_t {
             return first;
         }
-        let t = t.min(self.samples[n - 1].0);
-        // samples[i - 1].0 < t <= samples[i].0
-        let i = self.samples.partition_point(|&(ts, _)| ts < t);
-        let (lo, hi) = self.smooth_piece(t, i);
+        let t = t.min(samples[n - 1].0);
+        let i = self.place(samples, t);
+        let (lo, hi) = self.smooth_piece(samples, t, i);
         let k = (hi + 1 - lo).min(NODES);
         let start = i.saturating_sub(NODES / 2).clamp(lo, hi + 1 - k);
         if k == NODES {
             return self.full(t, start);
         }
-        let nodes = self.samples.range(start..start + k);
+        let nodes = &samples[start..start + k];
         let mut out = [0.0; M];
-        for (j, (tj, vj)) in nodes.clone().enumerate() {
+        for (j, (tj, vj)) in nodes.iter().enumerate() {
             let w: f64 = nodes
-                .clone()
+                .iter()
                 .enumerate()
                 .filter(|&(m, _)| m != j)
                 .map(|(_, (tm, _))| (t - tm) / (tj - tm))
@@ -140,44 +167,71 @@ impl<const M: usize> DelayLine<M> {
         out
     }
 
+    /// The `i` with samples[i - 1].0 < t <= samples[i].0, for t after the
+    /// first sample and at most the last (so there are two at least).
+    fn place(&self, samples: &[(f64, [f64; M])], t: f64) -> usize {
+        const WALK: usize = 4;
+        let n = samples.len();
+        let mut i = self.hint.get().clamp(1, n - 1);
+        for _ in 0..WALK {
+            if samples[i].0 < t {
+                i += 1;
+                if i == n {
+                    break;
+                }
+            } else if samples[i - 1].0 >= t {
+                i -= 1;
+                if i == 0 {
+                    break;
+                }
+            } else {
+                self.hint.set(i);
+                return i;
+            }
+        }
+        let i = samples.partition_point(|&(ts, _)| ts < t);
+        self.hint.set(i);
+        i
+    }
+
     /// The samples [lo, hi] the nodes for `t` may span: the smooth piece
     /// between the breaks around `t` (`i` is the first sample at or after
     /// `t`). The samples are searched only when a break falls inside the
     /// default window.
-    fn smooth_piece(&self, t: f64, i: usize) -> (usize, usize) {
-        let n = self.samples.len();
+    fn smooth_piece(&self, samples: &[(f64, [f64; M])], t: f64, i: usize) -> (usize, usize) {
+        let n = samples.len();
         let window = (i.saturating_sub(NODES / 2), (i + NODES / 2 - 1).min(n - 1));
         let j = self.breaks.partition_point(|&b| b < t);
         let lo_t = j
             .checked_sub(1)
             .map_or(f64::NEG_INFINITY, |j| self.breaks[j]);
         let hi_t = self.breaks.get(j).copied().unwrap_or(f64::INFINITY);
-        if self.samples[window.0].0 >= lo_t && self.samples[window.1].0 <= hi_t {
+        if samples[window.0].0 >= lo_t && samples[window.1].0 <= hi_t {
             return (0, n - 1);
         }
-        let lo = self.samples.partition_point(|&(ts, _)| ts < lo_t);
-        let hi = self.samples.partition_point(|&(ts, _)| ts <= hi_t) - 1;
+        let lo = samples.partition_point(|&(ts, _)| ts < lo_t);
+        let hi = samples.partition_point(|&(ts, _)| ts <= hi_t) - 1;
         (lo, hi)
     }
 
-    /// Lagrange interpolation at `t` on the NODES samples from `start`: the
-    /// nodes copied out of the ring once, each weight as one quotient of
-    /// products (the hot path of every delayed value).
+    /// Lagrange interpolation at `t` on the NODES samples from `start`
+    /// (the hot path of every delayed value): the weights' numerators from
+    /// prefix and suffix products, their denominators from the cache.
     #[inline]
     fn full(&self, t: f64, start: usize) -> [f64; M] {
-        let nodes: [&(f64, [f64; M]); NODES] = std::array::from_fn(|j| &self.samples[start + j]);
+        let nodes = self.nodes(start);
+        let inverse = &self.inverse_denominators[start];
         let d: [f64; NODES] = std::array::from_fn(|j| t - nodes[j].0);
+        let mut before = [1.0; NODES];
+        for j in 1..NODES {
+            before[j] = before[j - 1] * d[j - 1];
+        }
+        let mut after = 1.0;
         let mut out = [0.0; M];
-        for (j, (tj, vj)) in nodes.iter().enumerate() {
-            let (mut num, mut den) = (1.0, 1.0);
-            for (m, (tm, _)) in nodes.iter().enumerate() {
-                if m != j {
-                    num *= d[m];
-                    den *= tj - tm;
-                }
-            }
-            let w = num / den;
-            for (o, v) in out.iter_mut().zip(vj) {
+        for j in (0..NODES).rev() {
+            let w = before[j] * after * inverse[j];
+            after *= d[j];
+            for (o, v) in out.iter_mut().zip(&nodes[j].1) {
                 *o += w * v;
             }
         }
@@ -218,6 +272,12 @@ impl<const M: usize> DelayLine<M> {
     ) {
         self.samples.clear();
         self.samples.extend(samples);
+        self.samples.make_contiguous();
+        self.inverse_denominators.clear();
+        for start in 0..(self.samples.len() + 1).saturating_sub(NODES) {
+            let d = inverse_denominators(self.nodes(start));
+            self.inverse_denominators.push_back(d);
+        }
         self.breaks.clear();
         self.breaks.extend(breaks);
         debug_assert!(self
@@ -226,6 +286,17 @@ impl<const M: usize> DelayLine<M> {
             .zip(self.samples.iter().skip(1))
             .all(|(a, b)| a.0 < b.0));
     }
+}
+
+/// 1/prod(t_j - t_m, m != j) for each node j.
+fn inverse_denominators<const M: usize>(nodes: &[(f64, [f64; M])]) -> [f64; NODES] {
+    std::array::from_fn(|j| {
+        let den: f64 = (0..NODES)
+            .filter(|&m| m != j)
+            .map(|m| nodes[j].0 - nodes[m].0)
+            .product();
+        1.0 / den
+    })
 }
 
 #[cfg(test)]
@@ -308,6 +379,26 @@ mod tests {
                 let tq = t - 1.0;
                 assert!((d.eval(tq)[0] - tq.sin()).abs() < 1e-5);
             }
+        }
+    }
+
+    #[test]
+    fn reads_in_any_order_find_the_same_nodes() {
+        // The walk from the last read's place must land where a binary
+        // search does, however far the reads jump: compared with a copy
+        // restored before every read (its search starts afresh).
+        let ts: Vec<f64> = (0..200)
+            .map(|i| 0.05 * i as f64 + 0.001 * (i % 7) as f64)
+            .collect();
+        let d = line(&ts, |t| [t.sin(), (2.0 * t).cos()]);
+        let saved: Vec<_> = d.samples().collect();
+        let mut x = 0.37_f64;
+        for _ in 0..500 {
+            x = (x * 3.9 * (1.0 - x)).clamp(1e-3, 0.999);
+            let t = x * 10.0;
+            let mut fresh = DelayLine::new(f64::INFINITY, 8);
+            fresh.restore(saved.iter().copied(), d.breaks());
+            assert_eq!(d.eval(t), fresh.eval(t), "t = {t}");
         }
     }
 

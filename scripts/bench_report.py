@@ -26,7 +26,9 @@ ROOT = Path(__file__).resolve().parent.parent
 # src/plant (system.rs evaluate, with dx): + - * / sqrt each 1; abs, min,
 # max, clamp and compares 0. See docs/performance.md for the breakdown.
 FLOPS = {
-    "delayed W+/W- (quintic Lagrange on 6 nodes, 2 values)": 126,
+    # d 6, prefix 5, weights 12, suffix 6, sums 24; the weights'
+    # denominators are cached per sample (DelayLine::push), not per read.
+    "delayed W+/W- (quintic Lagrange on 6 nodes, 2 values)": 53,
     "inputs_at (ramped inputs)": 7,
     "kappa, q, centrifugal head": 5,
     "upper end: inflow_from_wave + junction head": 16,
@@ -37,7 +39,7 @@ FLOPS = {
     "governor": 8,
     "tunnel and surge tank": 7,
 }
-DIVS_SQRTS = 16 + 2
+DIVS_SQRTS = 10 + 2
 CLOCK_GHZ = 2.6  # BogoMIPS/2 of this machine's Xeon (no turbo information in a VM)
 
 

@@ -315,6 +315,9 @@ impl Integrator for Dopri5 {
             h = self.initial_step(sys, t, x, cap);
         }
         let mut rejected = false;
+        // Set while the attempt is the step redone up to a switch located in
+        // an attempt before it: that attempt's length.
+        let mut to_switch: Option<f64> = None;
         loop {
             let cap = self.h_max.min(sys.max_step(t));
             h = h.min(cap);
@@ -359,7 +362,20 @@ impl Integrator for Dopri5 {
                 x1: &self.xs,
                 rcont: &self.rcont,
             };
+            let redone = to_switch.take();
             if let Some(theta) = sys.locate_switch(&dense) {
+                // (Not when the step to the switch would be too short to
+                // take: the straddled part is then far too short to matter.)
+                if redone.is_none() && theta < 1.0 && theta * hs > 1e-9 * t.abs().max(1.0) {
+                    // The stages past the switch saw the right-hand side's
+                    // other branch, so the dense output before it is only
+                    // as good as a step across a kink: redo the step up to
+                    // the switch (its stages then all lie before it), and
+                    // locate the switch again in that step.
+                    h = theta * hs;
+                    to_switch = Some(hs);
+                    continue;
+                }
                 // End the step at the switch; the next one starts afresh.
                 if accept_cut(sys, &dense, theta, &mut self.x_cut) == Flow::Stop {
                     self.h_next = h;
@@ -373,7 +389,7 @@ impl Integrator for Dopri5 {
                     self.h_next = h_new;
                     return Outcome::Reached;
                 }
-                h = h_new.min(hs);
+                h = h_new.min(redone.unwrap_or(hs));
                 rejected = false;
                 continue;
             }
@@ -486,6 +502,75 @@ mod tests {
         let mut ig = Dopri5::new(dim, tol, tol, f64::INFINITY);
         assert_eq!(ig.advance(&mut sys, 0.0, &mut x, t_end), Outcome::Reached);
         (max_err(&x, &sys.exact(t_end)), sys.dense_err)
+    }
+
+    /// x' = min(x, 1) from x(0) = 1/2: exponential growth up to the kink at
+    /// x = 1 (t = ln 2), then x' = 1. The right-hand side's kink is located
+    /// (guard x - 1), as the governor's clamps are.
+    struct Kinked {
+        switches: Vec<f64>,
+    }
+
+    impl Kinked {
+        fn exact(t: f64) -> f64 {
+            let t_s = std::f64::consts::LN_2;
+            if t < t_s {
+                0.5 * t.exp()
+            } else {
+                1.0 + (t - t_s)
+            }
+        }
+    }
+
+    impl OdeSystem for Kinked {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+            dxdt[0] = x[0].min(1.0);
+        }
+        fn locate_switch(&mut self, step: &dyn DenseOutput) -> Option<f64> {
+            let mut x = [0.0];
+            step.eval(0.0, &mut x);
+            if x[0] >= 1.0 || step.x1()[0] < 1.0 {
+                return None;
+            }
+            let crossed = |theta: f64| {
+                let mut x = [0.0];
+                step.eval(theta, &mut x);
+                x[0] >= 1.0
+            };
+            Some(crate::numerics::roots::boundary(crossed, 0.0, 1.0, 1e-14))
+        }
+        fn switch(&mut self, t: f64, _x: &mut [f64]) {
+            self.switches.push(t);
+        }
+        fn accept(&mut self, _step: &dyn DenseOutput) -> Flow {
+            Flow::Continue
+        }
+    }
+
+    #[test]
+    fn a_located_kink_is_as_accurate_as_the_tolerance() {
+        // Cut at the switch on the dense output of the step across it (whose
+        // later stages saw x' = 1), the state there and everything after was
+        // off by 2.2e-7 at tolerance 1e-8, and the switch by as much in time.
+        for tol in [1e-8, 1e-10] {
+            let mut sys = Kinked { switches: vec![] };
+            let mut x = [0.5];
+            let mut ig = Dopri5::new(1, tol, tol, f64::INFINITY);
+            assert_eq!(ig.advance(&mut sys, 0.0, &mut x, 3.0), Outcome::Reached);
+            let err = (x[0] - Kinked::exact(3.0)).abs();
+            let at = sys
+                .switches
+                .iter()
+                .map(|&t| (t - std::f64::consts::LN_2).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                err < 10.0 * tol && at < 10.0 * tol,
+                "tol {tol}: error {err:.1e}, switch {at:.1e} off"
+            );
+        }
     }
 
     /// A remainder equal to the cap up to the rounding of `t_end - t` is one

@@ -688,7 +688,9 @@ impl OdeSystem for PlantOde {
     /// is largest between the samples `accept` records: the wave there from
     /// the dense output against the polynomial through the step's samples
     /// (one degree lower and off-centre, so an overestimate of the history's
-    /// centred quintic).
+    /// centred quintic). Measured against the tolerance of a 1 pu head, not
+    /// relative to the wave: W = h +- Z_0*q is a head offset by 4 to 6 pu,
+    /// and its error goes into the turbine's head one for one.
     fn recorded_error(&self, step: &dyn DenseOutput, atol: f64, rtol: f64) -> f64 {
         if !self.travelling_wave() {
             return 0.0;
@@ -730,7 +732,7 @@ impl OdeSystem for PlantOde {
             direct
                 .iter()
                 .zip(interpolated)
-                .map(|(d, i)| (d - i).abs() / (atol + rtol * d.abs()))
+                .map(|(d, i)| (d - i).abs() / (atol + rtol))
                 .fold(0.0, f64::max)
         };
         let err = error_at(CHECK_AT);

@@ -58,6 +58,24 @@ def test_adaptive_tolerance_controls_error(fmu_path, max_step):
         assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol {tol} - converged| per output: {diffs}"
 
 
+S1_PAPER = dict(names=MAIN, stop=300.0, dt=0.1, inputs=dict(P_g=0.5, omega_ref=1.0), events={50: dict(P_g=0.9)})
+
+
+@pytest.mark.parametrize("max_step", [0.01, 0.1])
+def test_s1_over_300_s_within_1e_7_at_tolerance_1e_10(fmu_path, max_step):
+    """The paper's S1 (P_g 0.5 -> 0.9 at 5 s: the vanes reach g_max, the
+    anti-windup holds and slides; 300 s, 2400 round trips of the wave) at
+    tolerances around 1e-10 is within 1e-7 of the converged run (max_step
+    0.5 ms, tolerance 1e-13; 1 ms at 1e-13 agrees with it to 2e-11) in every
+    output: the located switches and the wave's history keep to the
+    tolerance over the whole run (docs/model.md §15.1)."""
+    _, ref = simulate(fmu_path, params=dict(EULER_WAVE, max_step=5e-4), tolerance=1e-13, **S1_PAPER)
+    for tol in (0.8e-10, 1e-10, 1.25e-10):
+        _, run = simulate(fmu_path, params=dict(EULER_WAVE, max_step=max_step), tolerance=tol, **S1_PAPER)
+        diffs = {k: float(np.abs(run[k] - ref[k]).max()) for k in MAIN}
+        assert max(diffs.values()) < 1e-7, f"|max_step {max_step}, tol {tol} - converged| per output: {diffs}"
+
+
 @pytest.mark.parametrize("max_step", [0.02, 0.1])
 def test_wave_error_follows_the_tolerance(fmu_path, max_step):
     """Against the converged run, every 100x tighter tolerance (1e-8, 1e-10,

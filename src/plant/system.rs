@@ -53,10 +53,10 @@ const WAVE_STEP_PER_T_E: f64 =
 const CHECK_AT: f64 = 1.5;
 
 /// Where it is estimated too in a step that starts at a kink: the history
-/// reads the first interval after a kink on a one-sided stencil, and a kink
-/// arriving at the turbine sets off a boundary layer of about a millisecond
-/// in the flow there (its time constant at the runner), which the samples of
-/// a longer step would round off (by 6e-7 at 2.5 ms spacing in S1).
+/// reads the first interval after a kink on a one-sided stencil, and the
+/// wave leaving bends sharply in the first one or two milliseconds after a
+/// kink's arrival, which the samples of a longer step round off (by 6.5e-7
+/// at 2.5 ms spacing in the transient of docs/model.md §15.1).
 const CHECK_AFTER_KINK_AT: f64 = 0.5;
 
 /// How much shorter than the planned step (see `PlantOde::new`) the internal

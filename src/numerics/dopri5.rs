@@ -330,13 +330,16 @@ impl Integrator for Dopri5 {
             let mut err = self.error_norm(x, hs);
             if err <= 1.0 {
                 self.prepare_dense(x, hs);
-                let dense = Dense {
-                    t0: t,
-                    h: hs,
-                    x0: x,
-                    x1: &self.xs,
-                    rcont: &self.rcont,
-                };
+            }
+            // (Only read once prepared, below.)
+            let dense = Dense {
+                t0: t,
+                h: hs,
+                x0: x,
+                x1: &self.xs,
+                rcont: &self.rcont,
+            };
+            if err <= 1.0 {
                 err = err.max(sys.recorded_error(&dense, self.atol_recorded, self.rtol));
             }
             if err.is_nan() || err > 1.0 {
@@ -355,13 +358,6 @@ impl Integrator for Dopri5 {
             if rejected {
                 h_new = h_new.min(hs);
             }
-            let dense = Dense {
-                t0: t,
-                h: hs,
-                x0: x,
-                x1: &self.xs,
-                rcont: &self.rcont,
-            };
             let redone = to_switch.take();
             if let Some(theta) = sys.locate_switch(&dense) {
                 // (Not when the step to the switch would be too short to
@@ -495,11 +491,22 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
+    /// The test system `shaped`, its start and an integrator at `tol`.
+    fn start(
+        dim: usize,
+        tol: f64,
+        h_max: f64,
+        shaped: impl FnOnce(&mut Test),
+    ) -> (Test, Vec<f64>, Dopri5) {
+        let mut sys = Test::new(dim);
+        shaped(&mut sys);
+        let x = sys.x0();
+        (sys, x, Dopri5::new(dim, tol, tol, h_max))
+    }
+
     /// Global error at `t_end` and the max dense-output error at theta 0.5.
     fn solve(dim: usize, tol: f64, t_end: f64) -> (f64, f64) {
-        let mut sys = Test::new(dim);
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(dim, tol, tol, f64::INFINITY);
+        let (mut sys, mut x, mut ig) = start(dim, tol, f64::INFINITY, |_| {});
         assert_eq!(ig.advance(&mut sys, 0.0, &mut x, t_end), Outcome::Reached);
         (max_err(&x, &sys.exact(t_end)), sys.dense_err)
     }
@@ -607,10 +614,7 @@ mod tests {
 
     #[test]
     fn steps_never_cross_t_end_nor_max_step() {
-        let mut sys = Test::new(2);
-        sys.max_step = 0.3;
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(2, 1e-4, 1e-4, f64::INFINITY);
+        let (mut sys, mut x, mut ig) = start(2, 1e-4, f64::INFINITY, |s| s.max_step = 0.3);
         let mut t = 0.0;
         for i in 1..=40 {
             let t_end = 0.137 * i as f64;
@@ -632,10 +636,7 @@ mod tests {
         // At 1e-3 the oscillator alone takes steps of about 0.3; a system
         // whose recorded history errs by (h/0.05)^5 keeps them at 0.05, and
         // the controller finds that bound rather than staying far below it.
-        let mut sys = Test::new(2);
-        sys.recorded_at = 0.05;
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(2, 1e-3, 1e-3, f64::INFINITY);
+        let (mut sys, mut x, mut ig) = start(2, 1e-3, f64::INFINITY, |s| s.recorded_at = 0.05);
         assert_eq!(ig.advance(&mut sys, 0.0, &mut x, 10.0), Outcome::Reached);
         let longest = sys.steps.iter().map(|s| s.1).fold(0.0, f64::max);
         let n = sys.steps.len() as f64;
@@ -648,9 +649,7 @@ mod tests {
     #[test]
     fn chopping_barely_changes_the_solution() {
         let tol = 1e-8;
-        let mut sys = Test::new(2);
-        let mut one = sys.x0();
-        let mut ig = Dopri5::new(2, tol, tol, f64::INFINITY);
+        let (mut sys, mut one, mut ig) = start(2, tol, f64::INFINITY, |_| {});
         assert_eq!(ig.advance(&mut sys, 0.0, &mut one, 1.0), Outcome::Reached);
 
         let mut ten = sys.x0();
@@ -664,9 +663,7 @@ mod tests {
 
     #[test]
     fn restoring_h_next_continues_bit_identically() {
-        let mut sys = Test::new(2);
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(2, 1e-6, 1e-6, 0.5);
+        let (mut sys, mut x, mut ig) = start(2, 1e-6, 0.5, |_| {});
         ig.advance(&mut sys, 0.0, &mut x, 0.7);
         let (saved_x, saved_h) = (x.clone(), ig.h_next());
         ig.advance(&mut sys, 0.7, &mut x, 1.9);
@@ -681,10 +678,7 @@ mod tests {
 
     #[test]
     fn stop_keeps_the_step_start() {
-        let mut sys = Test::new(1);
-        sys.stop_after = 3;
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(1, 1e-6, 1e-6, 0.1);
+        let (mut sys, mut x, mut ig) = start(1, 1e-6, 0.1, |s| s.stop_after = 3);
         let outcome = ig.advance(&mut sys, 0.0, &mut x, 1.0);
         let &(t0, h) = sys.steps.last().unwrap();
         assert_eq!(outcome, Outcome::Stopped { t: t0 + h });
@@ -693,10 +687,7 @@ mod tests {
 
     #[test]
     fn non_finite_derivative_fails_at_last_good_time() {
-        let mut sys = Test::new(1);
-        sys.nan_after = 0.5;
-        let mut x = sys.x0();
-        let mut ig = Dopri5::new(1, 1e-6, 1e-6, f64::INFINITY);
+        let (mut sys, mut x, mut ig) = start(1, 1e-6, f64::INFINITY, |s| s.nan_after = 0.5);
         let Outcome::Failed { t } = ig.advance(&mut sys, 0.0, &mut x, 1.0) else {
             panic!("expected failure");
         };

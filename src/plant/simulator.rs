@@ -343,7 +343,7 @@ impl Simulator {
 
     /// Advance to `t_end` with the inputs on their ramps.
     fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
-        let planned = ((t_end - self.t) / self.ode.s.max_step).ceil();
+        let planned = ((t_end - self.t) / self.ode.s.step_bound()).ceil();
         let budget = (STEP_BUDGET_FACTOR * planned).max(MIN_STEP_BUDGET as f64) as u64;
         self.ode.steps_left = budget;
         self.ode.steps_budget = budget;
@@ -427,7 +427,7 @@ impl Simulator {
 }
 
 /// A communication step may take `STEP_BUDGET_FACTOR` times the internal
-/// steps that `max_step` plans, and at least `MIN_STEP_BUDGET` (as CVODE's
+/// steps that the step bound (`max_step`, RK4's `rk4_step`) plans, and at least `MIN_STEP_BUDGET` (as CVODE's
 /// mxstep or DOPRI5's nmax): a plant made stiff far beyond its time scales
 /// (a wave travel time of 0.1 ms behind a water starting time of 1 s) would
 /// otherwise take the explicit solver hours per step; the host gets a
@@ -449,9 +449,12 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
             "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (pump mode is not modelled)"
         ),
         StopReason::NotFinite => format!("the plant state became non-finite after t = {t} s"),
-        StopReason::TooMuchWork { steps, max_step } => format!(
+        StopReason::TooMuchWork {
+            steps,
+            bound: (name, step),
+        } => format!(
             "{steps} internal steps spent at t = {t} s without reaching the end of the communication step: \
-             the plant is far stiffer here than max_step = {max_step} s suggests (time constants such as T_e, C_s, T_G \
+             the plant is far stiffer here than {name} = {step} s suggests (time constants such as T_e, C_s, T_G \
              far below the others); take shorter communication steps, or check the parameters"
         ),
     }

@@ -109,9 +109,10 @@ pub enum StopReason {
     },
     NotFinite,
     /// The communication step's budget of internal steps is spent.
+    /// `bound`: the step bound that planned the budget, and its value.
     TooMuchWork {
         steps: u64,
-        max_step: f64,
+        bound: (&'static str, f64),
     },
 }
 
@@ -746,9 +747,13 @@ impl OdeSystem for PlantOde {
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
         let (t0, h) = (step.t0(), step.h());
         if self.steps_left == 0 {
+            let name = match self.s.solver {
+                SolverChoice::Rk4 => "rk4_step",
+                SolverChoice::Adaptive { .. } => "max_step",
+            };
             self.stop = Some(StopReason::TooMuchWork {
                 steps: self.steps_budget,
-                max_step: self.s.max_step,
+                bound: (name, self.s.step_bound()),
             });
             return Flow::Stop;
         }

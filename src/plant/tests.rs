@@ -310,6 +310,24 @@ fn rk4_refuses_a_step_it_cannot_keep_stable() {
 }
 
 #[test]
+fn the_work_budget_counts_the_steps_the_solver_takes() {
+    // RK4 at 0.1 ms over a 20 s communication step takes 2e5 steps; the
+    // budget planned from max_step (10 ms: 2,000 steps, at least 1e5) would
+    // stop it, the one planned from rk4_step lets it through.
+    let s = Structure {
+        turbine: TurbineModel::Euler,
+        penstock: PenstockModel::Rigid,
+        solver: SolverChoice::Rk4,
+        rk4_step: 1e-4,
+        ..Structure::default()
+    };
+    let mut sim = start(s, 0.6, 1.0);
+    sim.step_to(20.0)
+        .unwrap_or_else(|e| panic!("{}", e.message));
+    assert!((sim.time() - 20.0).abs() < 1e-9);
+}
+
+#[test]
 fn tangent_matches_central_differences() {
     // Exact directional derivatives (dual numbers) against central
     // differences of the right-hand side, at perturbed operating points of

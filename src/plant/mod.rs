@@ -256,7 +256,7 @@ impl Structure {
         if self.turbine == TurbineModel::Linearised {
             add(&["h_0"], "the Linearised turbine has no head");
         }
-        if !system::uses_flow_state(*self) || self.turbine == TurbineModel::Linearised {
+        if !system::uses_orifice_flow(*self) {
             add(
                 &["opening_qs"],
                 "only a turbine flow behind the opening as a state (Euler, Hygov, IEEE on the rigid penstock) uses it",

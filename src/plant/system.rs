@@ -257,10 +257,9 @@ impl PlantOde {
         self.a_qs
     }
 
-    /// Whether the FLOW state is a flow behind the opening (§4.5): Euler,
-    /// Hygov, IEEE on the rigid penstock.
+    /// Whether the FLOW state is a flow behind the opening (§4.5).
     pub fn orifice_flow(&self) -> bool {
-        uses_flow_state(self.s) && self.s.turbine != TurbineModel::Linearised
+        uses_orifice_flow(self.s)
     }
 
     pub fn tanh(&self) -> Option<&LumpedTanh> {
@@ -596,8 +595,7 @@ impl PlantOde {
 /// bounded relaxation rate, at most about 2.5/(T*a_qs) for heads up to
 /// 1.5 pu, stays inside RK4's stability interval (2.78/rk4_step).
 fn quasi_static_opening(p: &Parameters, s: Structure) -> f64 {
-    if s.solver != SolverChoice::Rk4 || !uses_flow_state(s) || s.turbine == TurbineModel::Linearised
-    {
+    if s.solver != SolverChoice::Rk4 || !uses_orifice_flow(s) {
         return s.opening_qs;
     }
     let T = match (s.turbine, s.penstock) {
@@ -612,6 +610,12 @@ fn quasi_static_opening(p: &Parameters, s: Structure) -> f64 {
 /// penstock, whose flow is algebraic.
 pub fn uses_flow_state(s: Structure) -> bool {
     s.turbine != TurbineModel::Ieee || s.penstock == PenstockModel::Rigid
+}
+
+/// Whether the FLOW state is a flow behind the opening (§4.5), the one
+/// `opening_qs` bounds: Euler, Hygov, IEEE on the rigid penstock.
+pub fn uses_orifice_flow(s: Structure) -> bool {
+    uses_flow_state(s) && s.turbine != TurbineModel::Linearised
 }
 
 /// Euler and IEEE sit on the full waterway; Hygov and Linearised carry their own.

@@ -55,20 +55,22 @@ def run_paper(fmu_path, out, figs, doc, eigen=True):
         write_rows_csv(out / f"claim8_stall_{label.replace('=', '')}.csv",
                        [dict(time=t, **{k: v[i] for k, v in run.values.items()})
                         for i, t in enumerate(run.time)])
-    PL.torque_speed_figure({f"g = {g:g}": rows for g, rows in s["torque_speed"].items()},
+    PL.torque_speed_figure({f"$g_{{max}}$ = {g:g}": rows for g, rows in s["torque_speed"].items()},
                            s["stall"], figs / "claim8_torque_speed_stall.png")
     print("F1, claim 8: done", file=sys.stderr)
 
     if eigen:
         s["eigen"] = SW.run_all(fmu_path, out)
         if s["eigen"]["status"] == "done":
-            PL.eigen_map(s["eigen"]["E1"], "P_star", "P*", "E1 (figEigP): eigenvalues, "
-                         "ω* = 1, lumped tanh n = 1", figs / "E1_eig_P.png")
-            PL.eigen_map(s["eigen"]["E2"], "omega_star", "ω*", "E2 (figEigOmega): eigenvalues, "
-                         "P* = 0.6, lumped tanh n = 1", figs / "E2_eig_omega.png")
+            PL.eigen_map(s["eigen"]["E1"], "P_star", "power set-point P* (pu)",
+                         "E1: eigenvalues vs. power set-point P* (ω* = 1 pu; lumped tanh "
+                         "penstock, order 1)", figs / "E1_eig_P.png")
+            PL.eigen_map(s["eigen"]["E2"], "omega_star", "speed set-point ω* (pu)",
+                         "E2: eigenvalues vs. speed set-point ω* (P* = 0.6 pu; lumped tanh "
+                         "penstock, order 1)", figs / "E2_eig_omega.png")
             for m, res in s["eigen"]["E3"].items():
                 PL.participation_figure(res, f"E3: participation factors, "
-                                        f"{F.TURBINE_LABEL[m]}, P* = 0.6, ω* = 1",
+                                        f"{F.TURBINE_LABEL[m]}, P* = 0.6 pu, ω* = 1 pu",
                                         figs / f"E3_pf_{m}.png")
         print(f"E1-E3: {s['eigen']['status']}", file=sys.stderr)
     else:

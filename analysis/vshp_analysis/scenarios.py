@@ -22,15 +22,15 @@ def scenario_setup(sid: str) -> dict:
     if sid == "S1":
         return dict(models=["euler"], inputs={"P_g": 0.5, "omega_ref": 1.0},
                     step={"P_g": 0.9}, t_step=5.0, stop=300.0,
-                    title="S1: P_g 0.5 -> 0.9 pu at t = 5 s, omega_ref = 1")
+                    title="S1: power step P_g 0.5 → 0.9 pu at t = 5 s, ω_ref = 1 pu")
     if sid == "S2":
         return dict(models=F.MODELS, inputs={"P_g": 0.9, "omega_ref": 1.0},
                     step={"P_g": 0.3}, t_step=5.0, stop=300.0,
-                    title="S2 (figStepP): P_g 0.9 -> 0.3 pu at t = 5 s, omega_ref = 1")
+                    title="S2: power step P_g 0.9 → 0.3 pu at t = 5 s, ω_ref = 1 pu")
     if sid == "S3":
         return dict(models=F.MODELS, inputs={"P_g": 0.6, "omega_ref": 1.0},
                     step={"omega_ref": 0.95}, t_step=5.0, stop=300.0,
-                    title="S3 (figStepOmega): omega_ref 1.00 -> 0.95 at t = 5 s, P_g = 0.6")
+                    title="S3: speed step ω_ref 1.00 → 0.95 pu at t = 5 s, P_g = 0.6 pu")
     raise ValueError(sid)
 
 

@@ -17,15 +17,13 @@ import math
 import pathlib
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
+sys.path.insert(0, str(ROOT / "analysis"))
 import coupling_common as cc  # noqa: E402
+from vshp_analysis.plots import figure, legend_right, save, style_axes  # noqa: E402
 
 HEADS = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1]
 POWERS = [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
@@ -80,22 +78,22 @@ def markdown(rows):
 
 
 def efficiency_figure(rows, path):
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (a1, a2) = figure(1, 2, figsize=(12, 4.4))
     for h_0 in HEADS:
         rs = [r for r in rows if r["h_0"] == h_0]
-        a1.plot([r["P"] for r in rs], [r["omega_best"] for r in rs], "o-", label=f"h_0 = {h_0}")
+        a1.plot([r["P"] for r in rs], [r["omega_best"] for r in rs], "o-",
+                label=f"$h_0$ = {h_0:g} pu")
         rs = [r for r in rs if "eta_h_fixed" in r]
         a2.plot([r["P"] for r in rs], [100 * (r["eta_h_best"] - r["eta_h_fixed"]) for r in rs],
-                "o-", label=f"h_0 = {h_0}")
-    a1.set(xlabel="P (pu of P_R)", ylabel="omega_best (pu)", title="Speed of best efficiency")
-    a2.set(xlabel="P (pu of P_R)", ylabel="eta_h gain over omega = 1 (percentage points)",
-           title="Efficiency gained over fixed speed")
-    for a in (a1, a2):
-        a.grid(True, alpha=0.3)
-    a1.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+                "o-")
+    style_axes(a1, r"power P (pu of $P_R$)", r"speed of best efficiency $\omega_{best}$ (pu)",
+               "Speed of best efficiency", grid_alpha=0.3)
+    style_axes(a2, r"power P (pu of $P_R$)",
+               r"$\eta_h$ gain over $\omega$ = 1 pu (percentage points)",
+               "Efficiency gained over fixed speed", grid_alpha=0.3)
+    # Both panels share the colours, so one legend beside them covers no curve.
+    legend_right(a2, handles=a1.get_lines(), fontsize=8, title="reservoir head")
+    save(fig, path, dpi=120)
 
 
 # --- The converter alone ------------------------------------------------------
@@ -151,28 +149,24 @@ def converter_figure(path):
         "droop + inertia (H_v = 5 s)": converter_run({"H_v": 5.0}),
         "droop + inertia, speed dip to 0.84": converter_run({"H_v": 5.0}, omega_dip),
     }
-    fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    fig, axes = figure(3, 1, figsize=(10, 9), sharex=True)
     r = runs["droop + inertia (H_v = 5 s)"]
     axes[0].plot(r[:, 0], r[:, 7], label="f_grid")
     axes[0].plot(r[:, 0], r[:, 6], "--", label="f_m (filtered, T_f = 0.02 s)")
-    axes[0].set(ylabel="frequency (pu)")
     for name, r in runs.items():
         axes[1].plot(r[:, 0], r[:, 1], label=f"P_g: {name}")
-    axes[1].set(ylabel="P_g (pu)")
     r = runs["droop + inertia, speed dip to 0.84"]
     axes[2].plot(r[:, 0], r[:, 3], label="P_droop")
     axes[2].plot(r[:, 0], r[:, 4], label="P_inertia")
     axes[2].plot(r[:, 0], r[:, 2], label="P* (before limits)")
     axes[2].plot(r[:, 0], r[:, 5], label="P_lim (speed guard)")
     axes[2].plot(r[:, 0], r[:, 1], "k", label="P_g")
-    axes[2].set(ylabel="pu", xlabel="t (s)")
-    for a in axes:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=8, loc="best")
-    axes[0].set_title("Converter alone: 0.5 % frequency dip (P_ref = 0.7)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    for a, ylabel in zip(axes, ["frequency (pu)", "power P_g (pu)", "power (pu)"]):
+        style_axes(a, ylabel=ylabel, grid_alpha=0.3)
+        legend_right(a, fontsize=8)
+    axes[2].set_xlabel("time (s)")
+    axes[0].set_title("Converter alone: 0.5 % frequency dip (P_ref = 0.7 pu)")
+    save(fig, path, dpi=120)
     return runs
 
 

@@ -10,6 +10,11 @@
 //! The guard is a protection, so it wins over `P_min`: below `omega_trip` the
 //! converter draws nothing. The dead band is continuous (the droop starts from
 //! zero at the band's edge), so the set-point never jumps with the frequency.
+//!
+//! The capability bound (docs/model.md §13, "Capability"): the sustained part
+//! `S = P_ref + K_f*dz(1 - f_grid)` is bounded by `B = max(P_avail, P_min)`
+//! except during a boost, [`Boost`]; the virtual inertia share is never bounded
+//! by it, so in the first line `P_ref + K_f*dz(..)` becomes `P_sust = min(S, B + cap)`.
 
 use vshp::numerics::dopri5::Dopri5;
 use vshp::numerics::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
@@ -28,6 +33,8 @@ pub struct Params {
     pub omega_guard: f64,
     pub omega_trip: f64,
     pub P_rate: f64,
+    pub t_boost: f64,
+    pub P_rate_back: f64,
 }
 
 /// The inputs at one instant, and their rates of change (first-order hold).
@@ -37,6 +44,7 @@ pub struct Inputs {
     pub f_grid: f64,
     pub P_ref: f64,
     pub omega: f64,
+    pub P_avail: f64,
 }
 
 impl Inputs {
@@ -46,6 +54,7 @@ impl Inputs {
             f_grid: self.f_grid + rate.f_grid * dt,
             P_ref: self.P_ref + rate.P_ref * dt,
             omega: self.omega + rate.omega * dt,
+            P_avail: self.P_avail + rate.P_avail * dt,
         }
     }
 }
@@ -63,6 +72,8 @@ pub struct Signals {
     pub P_droop: f64,
     /// Virtual inertia share `-2*H_v*df_m/dt`.
     pub P_inertia: f64,
+    /// Sustained part `P_ref` + droop after the capability bound.
+    pub P_sust: f64,
     /// Set-point before the limits.
     pub P_star: f64,
     /// Upper limit `min(P_max, P_guard(omega))`.
@@ -114,17 +125,38 @@ impl Params {
         self.P_max * s.clamp(0.0, 1.0)
     }
 
-    pub fn signals(&self, u: &Inputs, x: &[f64; NX]) -> Signals {
+    fn droop(&self, u: &Inputs) -> f64 {
+        self.K_f * self.dead_band(1.0 - u.f_grid)
+    }
+
+    /// The capability bound on the sustained part: `P_avail`, but never below
+    /// `P_min` (below it the turbine cannot even cover the converter's floor;
+    /// the speed guard, not the bound, is the protection then).
+    pub fn bound(&self, u: &Inputs) -> f64 {
+        u.P_avail.max(self.P_min)
+    }
+
+    /// Sustained part above the bound (negative below it).
+    pub fn excess(&self, u: &Inputs) -> f64 {
+        u.P_ref + self.droop(u) - self.bound(u)
+    }
+
+    /// The signals with the sustained part allowed `cap` above the bound
+    /// ([`Boost::cap`]; infinite: unbounded, and then bit for bit the
+    /// converter without the bound).
+    pub fn signals(&self, u: &Inputs, x: &[f64; NX], cap: f64) -> Signals {
         let df_m = (u.f_grid - x[F_M]) / self.T_f;
-        let p_droop = self.K_f * self.dead_band(1.0 - u.f_grid);
+        let p_droop = self.droop(u);
         let p_inertia = -2.0 * self.H_v * df_m;
-        let p_star = u.P_ref + p_droop + p_inertia;
+        let p_sust = (u.P_ref + p_droop).min(self.bound(u) + cap);
+        let p_star = p_sust + p_inertia;
         let p_lim = self.P_max.min(self.p_guard(u.omega));
         let p_target = p_star.max(self.P_min).min(p_lim);
         let dp_g = ((p_target - x[P_G]) / self.T_p).clamp(-self.P_rate, self.P_rate);
         Signals {
             P_droop: p_droop,
             P_inertia: p_inertia,
+            P_sust: p_sust,
             P_star: p_star,
             P_lim: p_lim,
             P_target: p_target,
@@ -133,11 +165,165 @@ impl Params {
         }
     }
 
-    /// The steady state at held inputs: filter settled, power at its target.
-    pub fn equilibrium(&self, u: &Inputs) -> [f64; NX] {
+    /// The steady state at held inputs, starting at `t`: filter settled,
+    /// power at its target, the boost as [`Boost::start`] gives it.
+    pub fn equilibrium(&self, u: &Inputs, t: f64) -> ([f64; NX], Boost) {
+        let boost = Boost::start(self, u, t);
         let mut x = [u.f_grid, 0.0];
-        x[P_G] = self.signals(u, &x).P_target;
-        x
+        x[P_G] = self.signals(u, &x, boost.cap(self, t)).P_target;
+        (x, boost)
+    }
+
+    /// Times at which the excess, inputs moving from `u0` at `t0` along
+    /// `rate`, has a kink (the dead band's edges, `P_avail` crossing `P_min`);
+    /// not finite where an input does not move.
+    fn kinks(&self, u0: &Inputs, rate: &Inputs, t0: f64) -> [f64; 3] {
+        [
+            t0 + (1.0 - self.dz - u0.f_grid) / rate.f_grid,
+            t0 + (1.0 + self.dz - u0.f_grid) / rate.f_grid,
+            t0 + (self.P_min - u0.P_avail) / rate.P_avail,
+        ]
+    }
+
+    /// The first time in `(a, b]` at which "the sustained part is above the
+    /// bound" differs from what it is at `a`. Between kinks the excess is
+    /// linear in time (inputs on ramps), so the ends of the linear pieces
+    /// miss no crossing; bisection then brackets it to rounding and returns
+    /// the bracket's end on the new side.
+    fn crossing(&self, u0: &Inputs, rate: &Inputs, t0: f64, a: f64, b: f64) -> Option<f64> {
+        let above = |t: f64| self.excess(&u0.along(rate, t - t0)) > 0.0;
+        let side = above(a);
+        let mut ends = [b; 4];
+        for (e, k) in ends.iter_mut().zip(self.kinks(u0, rate, t0)) {
+            if k > a && k < b {
+                *e = k;
+            }
+        }
+        ends.sort_by(f64::total_cmp);
+        let mut lo = a;
+        for hi in ends {
+            if above(hi) != side {
+                let mut hi = hi;
+                loop {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        return Some(hi);
+                    }
+                    if above(mid) == side {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+            }
+            lo = hi;
+        }
+        None
+    }
+}
+
+/// The memory of the capability bound: whether the unit may draw on its
+/// shaft's kinetic energy for the droop above the bound (docs/model.md §13).
+/// Its transitions are events in time, located exactly inside a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Boost {
+    /// A boost is granted the moment the sustained part exceeds the bound.
+    Armed,
+    /// Granted at `since`: the whole excess passes until `since + t_boost`.
+    Hold { since: f64 },
+    /// After the hold: the excess allowed above the bound, `cap` at time
+    /// `at`, falls at `P_rate_back` to zero. The unit is armed again once the
+    /// sustained part has stayed at or below the bound for `t_boost`:
+    /// `below_since` is when it last went there (`None`: above it now).
+    Back {
+        at: f64,
+        cap: f64,
+        below_since: Option<f64>,
+    },
+}
+
+impl Boost {
+    /// A start in equilibrium is dispatch, not an event: a sustained part
+    /// above the bound there starts at the bound, with the boost spent.
+    pub fn start(p: &Params, u: &Inputs, t: f64) -> Boost {
+        if p.excess(u) > 0.0 {
+            Boost::Back {
+                at: t,
+                cap: 0.0,
+                below_since: None,
+            }
+        } else {
+            Boost::Armed
+        }
+    }
+
+    /// How far the sustained part may be above the bound at `t`.
+    pub fn cap(&self, p: &Params, t: f64) -> f64 {
+        match *self {
+            Boost::Back { at, cap, .. } => (cap - p.P_rate_back * (t - at)).max(0.0),
+            Boost::Armed | Boost::Hold { .. } => f64::INFINITY,
+        }
+    }
+
+    /// Seconds of boost the unit could give from `t` on.
+    pub fn remaining(&self, p: &Params, t: f64) -> f64 {
+        match *self {
+            Boost::Armed => p.t_boost,
+            Boost::Hold { since } => (since + p.t_boost - t).max(0.0),
+            Boost::Back { .. } => 0.0,
+        }
+    }
+
+    /// Takes every transition due at `t` (inputs `u`).
+    fn settle(&mut self, p: &Params, u: &Inputs, t: f64) {
+        let excess = p.excess(u);
+        let above = excess > 0.0;
+        loop {
+            *self = match *self {
+                Boost::Armed if above => Boost::Hold { since: t },
+                Boost::Hold { since } if t >= since + p.t_boost => Boost::Back {
+                    at: t,
+                    cap: excess.max(0.0),
+                    below_since: (!above).then_some(t),
+                },
+                Boost::Back {
+                    below_since: Some(s),
+                    ..
+                } if !above && t >= s + p.t_boost => Boost::Armed,
+                Boost::Back {
+                    at,
+                    cap,
+                    below_since,
+                } if below_since.is_some() == above => Boost::Back {
+                    at,
+                    cap,
+                    below_since: (!above).then_some(t),
+                },
+                _ => return,
+            };
+        }
+    }
+
+    /// The next time in `(t, t1]` at which a transition is due, or `t1`.
+    fn next_event(&self, p: &Params, u0: &Inputs, rate: &Inputs, t0: f64, t: f64, t1: f64) -> f64 {
+        let end = match *self {
+            Boost::Hold { since } => return (since + p.t_boost).min(t1),
+            Boost::Back {
+                below_since: Some(s),
+                ..
+            } => (s + p.t_boost).min(t1),
+            Boost::Armed | Boost::Back { .. } => t1,
+        };
+        p.crossing(u0, rate, t0, t, end).unwrap_or(end)
+    }
+
+    /// Re-anchored at `t`, so that a `P_rate_back` changed between steps
+    /// acts from the change on, without a jump.
+    fn anchor(&mut self, p: &Params, t: f64) {
+        let now = self.cap(p, t);
+        if let Boost::Back { at, cap, .. } = self {
+            (*at, *cap) = (t, now);
+        }
     }
 }
 
@@ -147,6 +333,7 @@ struct Ode<'a> {
     u0: Inputs,
     rate: Inputs,
     t0: f64,
+    boost: Boost,
 }
 
 impl OdeSystem for Ode<'_> {
@@ -155,7 +342,9 @@ impl OdeSystem for Ode<'_> {
     }
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         let u = self.u0.along(&self.rate, t - self.t0);
-        let s = self.p.signals(&u, &[x[F_M], x[P_G]]);
+        let s = self
+            .p
+            .signals(&u, &[x[F_M], x[P_G]], self.boost.cap(self.p, t));
         dxdt[F_M] = s.df_m;
         dxdt[P_G] = s.dP_g;
     }
@@ -164,10 +353,11 @@ impl OdeSystem for Ode<'_> {
     }
 }
 
-/// Advances `x` from `t0` (inputs `u0` there, changing at `rate`) to `t1`
-/// with Dormand-Prince 5(4) at relative and absolute tolerance `tol`; the
-/// clamps are kinks that the step-size control resolves. `h_next` carries the
-/// step proposal from one call to the next.
+/// Advances `x` and `boost` from `t0` (inputs `u0` there, changing at `rate`)
+/// to `t1` with Dormand-Prince 5(4) at relative and absolute tolerance `tol`,
+/// split at the boost's transitions so that they are exact whatever the
+/// communication steps; the clamps are kinks that the step-size control
+/// resolves. `h_next` carries the step proposal from one call to the next.
 #[allow(clippy::too_many_arguments)] // one integration, its data named
 pub fn advance(
     p: &Params,
@@ -176,14 +366,43 @@ pub fn advance(
     t0: f64,
     t1: f64,
     x: &mut [f64; NX],
+    boost: &mut Boost,
+    tol: f64,
+    h_next: &mut f64,
+) -> Result<(), String> {
+    let mut t = t0;
+    loop {
+        boost.settle(p, &u0.along(&rate, t - t0), t);
+        if t >= t1 {
+            return Ok(());
+        }
+        let te = boost.next_event(p, &u0, &rate, t0, t, t1);
+        let mut ode = Ode {
+            p,
+            u0,
+            rate,
+            t0,
+            boost: *boost,
+        };
+        integrate(&mut ode, t, te, x, tol, h_next)?;
+        boost.anchor(p, te);
+        t = te;
+    }
+}
+
+/// One piece of [`advance`] without transitions, from `ta` to `tb`.
+fn integrate(
+    ode: &mut Ode,
+    ta: f64,
+    tb: f64,
+    x: &mut [f64; NX],
     tol: f64,
     h_next: &mut f64,
 ) -> Result<(), String> {
     // The filter sets the time scale: a step of T_f/2 never misses it.
-    let mut solver = Dopri5::new(NX, tol, tol, 0.5 * p.T_f.min(p.T_p));
+    let mut solver = Dopri5::new(NX, tol, tol, 0.5 * ode.p.T_f.min(ode.p.T_p));
     solver.set_h_next(*h_next);
-    let mut ode = Ode { p, u0, rate, t0 };
-    let outcome = solver.advance(&mut ode, t0, x, t1);
+    let outcome = solver.advance(ode, ta, x, tb);
     *h_next = solver.h_next();
     match outcome {
         Outcome::Reached => Ok(()),
@@ -209,17 +428,70 @@ mod tests {
             omega_guard: 0.9,
             omega_trip: 0.8,
             P_rate: 1.0,
+            t_boost: 10.0,
+            P_rate_back: 0.2,
         }
     }
 
-    fn run(p: &Params, u: Inputs, rate: Inputs, x: &mut [f64; NX], t_end: f64) {
-        let mut h = 0.0;
-        let dt = 0.02;
-        let n = (t_end / dt).round() as usize;
-        for k in 0..n {
-            let t = k as f64 * dt;
-            let uk = u.along(&rate, t);
-            advance(p, uk, rate, t, t + dt, x, 1e-10, &mut h).unwrap();
+    /// At nominal frequency and speed, the bound unconnected.
+    fn at(p_ref: f64) -> Inputs {
+        Inputs {
+            f_grid: 1.0,
+            P_ref: p_ref,
+            omega: 1.0,
+            P_avail: 1e3,
+        }
+    }
+
+    /// A converter run in communication steps of 20 ms.
+    struct Run {
+        p: Params,
+        x: [f64; NX],
+        boost: Boost,
+        t: f64,
+        h: f64,
+    }
+
+    impl Run {
+        fn new(p: Params, u: &Inputs) -> Run {
+            let (x, boost) = p.equilibrium(u, 0.0);
+            Run {
+                p,
+                x,
+                boost,
+                t: 0.0,
+                h: 0.0,
+            }
+        }
+
+        /// Until `t_end`, inputs `u` now and moving at `rate`.
+        fn to(&mut self, t_end: f64, u: Inputs, rate: Inputs) {
+            let t_u = self.t;
+            while self.t < t_end - 1e-9 {
+                let (t0, t1) = (self.t, self.t + 0.02);
+                let u0 = u.along(&rate, t0 - t_u);
+                advance(
+                    &self.p,
+                    u0,
+                    rate,
+                    t0,
+                    t1,
+                    &mut self.x,
+                    &mut self.boost,
+                    1e-10,
+                    &mut self.h,
+                )
+                .unwrap();
+                self.t = t1;
+            }
+        }
+
+        fn held(&mut self, t_end: f64, u: Inputs) {
+            self.to(t_end, u, Inputs::default());
+        }
+
+        fn signals(&self, u: &Inputs) -> Signals {
+            self.p.signals(u, &self.x, self.boost.cap(&self.p, self.t))
         }
     }
 
@@ -229,37 +501,27 @@ mod tests {
             dz: 0.001,
             ..defaults()
         };
-        let u0 = Inputs {
-            f_grid: 1.0,
-            P_ref: 0.5,
-            omega: 1.0,
-        };
-        let mut x = p.equilibrium(&u0);
-        assert_eq!(x[P_G], 0.5);
-        let u = Inputs {
-            f_grid: 0.996,
-            ..u0
-        };
-        run(&p, u, Inputs::default(), &mut x, 5.0);
+        let mut r = Run::new(p, &at(0.5));
+        assert_eq!(r.x[P_G], 0.5);
+        r.held(
+            5.0,
+            Inputs {
+                f_grid: 0.996,
+                ..at(0.5)
+            },
+        );
         // 20 * (0.004 - 0.001) = 0.06
-        assert!((x[P_G] - 0.56).abs() < 1e-9, "{}", x[P_G]);
+        assert!((r.x[P_G] - 0.56).abs() < 1e-9, "{}", r.x[P_G]);
     }
 
     #[test]
     fn ramp_limit_bounds_the_slope_and_the_lag_ends_on_target() {
-        let p = defaults();
-        let u0 = Inputs {
-            f_grid: 1.0,
-            P_ref: 0.2,
-            omega: 1.0,
-        };
-        let mut x = p.equilibrium(&u0);
-        let u = Inputs { P_ref: 0.9, ..u0 };
+        let mut r = Run::new(defaults(), &at(0.2));
         // The lag's initial slope (0.9 - 0.2)/0.1 = 7 pu/s is cut to 1 pu/s.
-        run(&p, u, Inputs::default(), &mut x, 0.2);
-        assert!((x[P_G] - 0.4).abs() < 1e-9, "{}", x[P_G]);
-        run(&p, u, Inputs::default(), &mut x, 3.0);
-        assert!((x[P_G] - 0.9).abs() < 1e-9);
+        r.held(0.2, at(0.9));
+        assert!((r.x[P_G] - 0.4).abs() < 1e-9, "{}", r.x[P_G]);
+        r.held(3.0, at(0.9));
+        assert!((r.x[P_G] - 0.9).abs() < 1e-9);
     }
 
     #[test]
@@ -272,11 +534,10 @@ mod tests {
         assert!((p.p_guard(0.85) - 0.55).abs() < 1e-15);
         assert_eq!(p.p_guard(0.7), 0.0);
         let u = Inputs {
-            f_grid: 1.0,
-            P_ref: 0.9,
             omega: 0.7,
+            ..at(0.9)
         };
-        assert_eq!(p.equilibrium(&u)[P_G], 0.0);
+        assert_eq!(p.equilibrium(&u, 0.0).0[P_G], 0.0);
         let off = Params {
             omega_trip: 0.0,
             ..p
@@ -297,5 +558,164 @@ mod tests {
             ..defaults()
         };
         assert!(bad.check().unwrap_err().contains("P_min = 1.2"));
+    }
+
+    /// A frequency dip at 0.5 %/s to 0.97 with droop, inertia and the speed
+    /// falling into the guard: the set-point is P_ref + droop + inertia as
+    /// without the bound, bit for bit, whatever large P_avail stands for
+    /// "unconnected".
+    #[test]
+    fn a_large_p_avail_changes_nothing() {
+        let p = Params {
+            H_v: 4.0,
+            ..defaults()
+        };
+        let trace = |p_avail: f64| {
+            let u = Inputs {
+                P_avail: p_avail,
+                ..at(0.7)
+            };
+            let mut r = Run::new(p, &u);
+            let rate = Inputs {
+                f_grid: -0.005,
+                omega: -0.02,
+                ..Inputs::default()
+            };
+            let mut out = Vec::new();
+            for k in 1..=400 {
+                let u_k = u.along(&rate, r.t);
+                r.to(0.02 * k as f64, u_k, rate);
+                let u_k = u.along(&rate, r.t);
+                let s = r.signals(&u_k);
+                assert_eq!(r.boost, Boost::Armed);
+                assert_eq!(s.P_sust, u_k.P_ref + s.P_droop);
+                assert_eq!(s.P_star, u_k.P_ref + s.P_droop + s.P_inertia);
+                out.push((r.x, s));
+            }
+            out
+        };
+        let a = trace(1e3);
+        // Droop, inertia and guard all acted (the speed ends at 0.84).
+        let (x, s) = a[a.len() - 1];
+        assert!(
+            s.P_droop > 0.39 && s.P_inertia > 0.039 && s.P_lim < 0.45,
+            "{s:?}"
+        );
+        assert!(x[P_G] < s.P_lim + 0.03, "{x:?}");
+        assert_eq!(a, trace(1e9));
+        assert_eq!(a, trace(f64::MAX));
+    }
+
+    /// Sustained part at the bound from the start (the boost is for events,
+    /// not dispatch); a frequency ramp's inertia share still passes above it.
+    #[test]
+    fn sustained_part_is_clamped_at_p_avail_and_inertia_passes_above() {
+        let p = Params {
+            H_v: 4.0,
+            ..defaults()
+        };
+        let u = Inputs {
+            f_grid: 0.99,
+            P_avail: 0.75,
+            ..at(0.7)
+        };
+        let mut r = Run::new(p, &u);
+        assert_eq!(r.x[P_G], 0.75);
+        assert_eq!(r.boost.remaining(&p, 0.0), 0.0);
+        let rate = Inputs {
+            f_grid: -0.005,
+            ..Inputs::default()
+        };
+        r.to(2.0, u, rate);
+        let s = r.signals(&u.along(&rate, 2.0));
+        assert_eq!(s.P_sust, 0.75);
+        // -2 * 4 * (-0.005) = 0.04 above the bound.
+        assert!((s.P_inertia - 0.04).abs() < 1e-9, "{s:?}");
+        assert!((r.x[P_G] - 0.79).abs() < 1e-8, "{}", r.x[P_G]);
+    }
+
+    /// The dip reaches P_ref + droop = 0.8 = P_avail at t = 1.25 s, inside
+    /// a step; the droop above it is held until 11.25 s (also inside a step),
+    /// then taken back from 0.1 at 0.2 pu/s, to the bound at 11.75 s.
+    #[test]
+    fn droop_above_the_bound_is_held_for_t_boost_then_ramped_back() {
+        let p = defaults();
+        let u = Inputs {
+            P_avail: 0.8,
+            ..at(0.7)
+        };
+        let mut r = Run::new(p, &u);
+        let rate = Inputs {
+            f_grid: -0.004,
+            ..Inputs::default()
+        };
+        r.to(1.24, u, rate);
+        assert_eq!((r.boost, r.boost.remaining(&p, r.t)), (Boost::Armed, 10.0));
+        r.to(2.5, u.along(&rate, r.t), rate);
+        let u = Inputs { f_grid: 0.99, ..u };
+        let since = match r.boost {
+            Boost::Hold { since } => since,
+            b => panic!("{b:?}"),
+        };
+        assert!((since - 1.25).abs() < 1e-12, "{since}");
+        r.held(11.24, u);
+        assert!((r.boost.remaining(&p, r.t) - 0.01).abs() < 1e-9);
+        assert!((r.x[P_G] - 0.9).abs() < 1e-9, "{}", r.x[P_G]);
+        // Lag behind a ramp of slope -r from 0.9 at tau = 0, then behind 0.8.
+        let (rb, tp) = (p.P_rate_back, p.T_p);
+        let ramp = |tau: f64| 0.9 - rb * tau + rb * tp * (1.0 - (-tau / tp).exp());
+        let closed = |tau: f64| {
+            if tau <= 0.5 {
+                ramp(tau)
+            } else {
+                0.8 + (ramp(0.5) - 0.8) * (-(tau - 0.5) / tp).exp()
+            }
+        };
+        for t in [11.3, 11.5, 11.74, 11.76, 12.0, 12.5] {
+            r.held(t, u);
+            let tau = r.t - 11.25;
+            let s = r.signals(&u);
+            let sust = 0.8 + (0.1 - rb * tau).max(0.0);
+            assert!((s.P_sust - sust).abs() < 1e-12, "t {} {s:?}", r.t);
+            assert!(
+                (r.x[P_G] - closed(tau)).abs() < 1e-9,
+                "t {}: {} against {}",
+                r.t,
+                r.x[P_G],
+                closed(tau)
+            );
+            assert_eq!(r.boost.remaining(&p, r.t), 0.0);
+        }
+    }
+
+    /// After the hold, a new boost needs t_boost at or below the bound
+    /// without interruption: a dip 7 s after the recovery gets none.
+    #[test]
+    fn a_new_boost_waits_for_t_boost_at_or_below_the_bound() {
+        let p = defaults();
+        let calm = Inputs {
+            P_avail: 0.8,
+            ..at(0.7)
+        };
+        let dip = Inputs {
+            f_grid: 0.99,
+            ..calm
+        };
+        let mut r = Run::new(p, &calm);
+        r.held(1.0, calm);
+        r.held(13.0, dip);
+        assert!(matches!(r.boost, Boost::Back { .. }));
+        r.held(20.0, calm);
+        assert_eq!(r.boost.remaining(&p, r.t), 0.0);
+        r.held(22.0, dip);
+        assert_eq!(r.signals(&dip).P_sust, 0.8);
+        assert!((r.x[P_G] - 0.8).abs() < 1e-9);
+        r.held(31.9, calm);
+        assert_eq!(r.boost.remaining(&p, r.t), 0.0);
+        r.held(32.1, calm);
+        assert_eq!(r.boost, Boost::Armed);
+        r.held(35.0, dip);
+        assert!((r.x[P_G] - 0.9).abs() < 1e-9);
+        assert!((r.boost.remaining(&p, r.t) - 7.1).abs() < 1e-9);
     }
 }

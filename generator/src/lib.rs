@@ -18,7 +18,7 @@ pub mod variables;
 
 pub use vshp::fmi2::vardef;
 
-use converter::{Inputs, Params, Signals, NX, P_G as X_P_G};
+use converter::{Boost, Inputs, Params, Signals, NX, P_G as X_P_G};
 use vshp::fmi2::model::{FmuModel, Phase, StepStatus};
 use vshp::fmi2::vardef::VarDef;
 
@@ -30,7 +30,8 @@ const N: usize = VARIABLES.len();
 const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// The inputs, in the order of `rate`/`anchor`.
-const INPUTS: [u32; 3] = [F_GRID, P_REF, OMEGA];
+const INPUTS: [u32; NU] = [F_GRID, P_REF, OMEGA, P_AVAIL];
+const NU: usize = 4;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Converter {
@@ -38,10 +39,12 @@ pub struct Converter {
     values: [f64; N],
     /// fmi2SetRealInputDerivatives: input i is `values + rate*(t - anchor)`;
     /// fmi2SetReal of an input resets its rate to zero.
-    rate: [f64; 3],
-    anchor: [f64; 3],
-    /// The state (filtered frequency, drawn power), valid once initialised.
+    rate: [f64; NU],
+    anchor: [f64; NU],
+    /// The state (filtered frequency, drawn power; the boost of the
+    /// capability bound), valid once initialised.
     x: [f64; NX],
+    boost: Boost,
     time: f64,
     tolerance: f64,
     /// The integrator's step proposal, kept so a restored state continues bit for bit.
@@ -67,6 +70,8 @@ impl Converter {
             omega_guard: v(OMEGA_GUARD),
             omega_trip: v(OMEGA_TRIP),
             P_rate: v(P_RATE),
+            t_boost: v(T_BOOST),
+            P_rate_back: v(P_RATE_BACK),
         }
     }
 
@@ -86,6 +91,7 @@ impl Converter {
             f_grid: u(0),
             P_ref: u(1) + self.p_step_at(t),
             omega: u(2),
+            P_avail: u(3),
         }
     }
 
@@ -94,23 +100,25 @@ impl Converter {
             f_grid: self.rate[0],
             P_ref: self.rate[1],
             omega: self.rate[2],
+            P_avail: self.rate[3],
         }
     }
 
     /// The state: the running one, or before initialisation the equilibrium
     /// the start would take at the present values.
-    fn state(&self) -> [f64; NX] {
+    fn state(&self) -> ([f64; NX], Boost) {
         if self.initialised {
-            self.x
+            (self.x, self.boost)
         } else {
-            Self::params(&self.values).equilibrium(&self.inputs_at(self.time))
+            Self::params(&self.values).equilibrium(&self.inputs_at(self.time), self.time)
         }
     }
 
-    fn signals(&self) -> (Signals, [f64; NX], Inputs) {
-        let x = self.state();
+    fn signals(&self) -> (Signals, [f64; NX], Boost, Inputs) {
+        let (x, boost) = self.state();
         let u = self.inputs_at(self.time);
-        (Self::params(&self.values).signals(&u, &x), x, u)
+        let p = Self::params(&self.values);
+        (p.signals(&u, &x, boost.cap(&p, self.time)), x, boost, u)
     }
 
     /// Integrates over [t0, t1], inside which the inputs are smooth.
@@ -124,6 +132,7 @@ impl Converter {
             t0,
             t1,
             &mut self.x,
+            &mut self.boost,
             self.tolerance,
             &mut self.h_next,
         )
@@ -142,9 +151,10 @@ impl FmuModel for Converter {
         }
         Converter {
             values,
-            rate: [0.0; 3],
-            anchor: [0.0; 3],
+            rate: [0.0; NU],
+            anchor: [0.0; NU],
             x: [0.0; NX],
+            boost: Boost::Armed,
             time: 0.0,
             tolerance: DEFAULT_TOLERANCE,
             h_next: 0.0,
@@ -153,9 +163,11 @@ impl FmuModel for Converter {
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        let (s, x, u) = self.signals();
+        let (s, x, boost, u) = self.signals();
         Ok(match vr {
             P_G | P_E => x[X_P_G],
+            P_SUST => s.P_sust,
+            BOOST_REMAINING => boost.remaining(&Self::params(&self.values), self.time),
             P_STAR => s.P_star,
             P_DROOP => s.P_droop,
             P_INERTIA => s.P_inertia,
@@ -217,10 +229,10 @@ impl FmuModel for Converter {
     /// Starts in equilibrium: filter settled on f_grid, P_g at the limited set-point.
     fn exit_initialization(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
         Self::params(&self.values).check()?;
-        self.anchor = [self.time; 3];
-        self.x = self.state();
+        self.anchor = [self.time; NU];
+        (self.x, self.boost) = self.state();
         self.initialised = true;
-        let (s, x, u) = self.signals();
+        let (s, x, _, u) = self.signals();
         log(&format!(
             "converter starts at P_g = {} (P* = {}, upper limit {} at omega = {})",
             x[X_P_G], s.P_star, s.P_lim, u.omega
@@ -239,14 +251,14 @@ impl FmuModel for Converter {
         }
         // Split the step at the built-in set-point step so that it lands exactly.
         let t_s = self.v(T_STEP);
-        let saved = (self.x, self.h_next);
+        let saved = (self.x, self.boost, self.h_next);
         let result = if t < t_s - 1e-9 && t_s < t + h - 1e-9 {
             self.advance(t, t_s).and_then(|()| self.advance(t_s, t + h))
         } else {
             self.advance(t, t + h)
         };
         if let Err(e) = result {
-            (self.x, self.h_next) = saved;
+            (self.x, self.boost, self.h_next) = saved;
             return Err(e);
         }
         self.time = t + h;
@@ -261,6 +273,7 @@ impl FmuModel for Converter {
             .chain(&self.rate)
             .chain(&self.anchor)
             .chain(&self.x)
+            .chain(&boost_to_floats(&self.boost))
             .chain(&scalars)
         {
             out.extend_from_slice(&v.to_le_bytes());
@@ -269,7 +282,7 @@ impl FmuModel for Converter {
     }
 
     fn deserialize(bytes: &[u8]) -> Result<Self, String> {
-        const FLOATS: usize = N + 3 + 3 + NX + 3;
+        const FLOATS: usize = N + NU + NU + NX + NB + 3;
         if bytes.len() != 8 * FLOATS + 1 || bytes[8 * FLOATS] > 1 {
             return Err(format!(
                 "{} bytes, expected {} ending in 0 or 1",
@@ -296,10 +309,13 @@ impl FmuModel for Converter {
             }
         }
         Self::params(&c.values).check()?;
-        c.rate.copy_from_slice(&f[N..N + 3]);
-        c.anchor.copy_from_slice(&f[N + 3..N + 6]);
-        c.x.copy_from_slice(&f[N + 6..N + 6 + NX]);
-        [c.time, c.tolerance, c.h_next] = [f[N + 8], f[N + 9], f[N + 10]];
+        let mut rest = f[N..].iter().copied();
+        for v in c.rate.iter_mut().chain(&mut c.anchor).chain(&mut c.x) {
+            *v = rest.next().expect("counted");
+        }
+        let b: [f64; NB] = std::array::from_fn(|_| rest.next().expect("counted"));
+        c.boost = boost_from_floats(b)?;
+        [c.time, c.tolerance, c.h_next] = std::array::from_fn(|_| rest.next().expect("counted"));
         if c.tolerance <= 0.0 {
             return Err(format!(
                 "serialized tolerance {} is not positive",
@@ -308,6 +324,40 @@ impl FmuModel for Converter {
         }
         c.initialised = bytes[8 * FLOATS] == 1;
         Ok(c)
+    }
+}
+
+/// The boost in the serialized state: a code and its times and cap.
+const NB: usize = 4;
+
+fn boost_to_floats(b: &Boost) -> [f64; NB] {
+    match *b {
+        Boost::Armed => [0.0; NB],
+        Boost::Hold { since } => [1.0, since, 0.0, 0.0],
+        Boost::Back {
+            at,
+            cap,
+            below_since,
+        } => match below_since {
+            None => [2.0, at, cap, 0.0],
+            Some(s) => [3.0, at, cap, s],
+        },
+    }
+}
+
+fn boost_from_floats(b: [f64; NB]) -> Result<Boost, String> {
+    let [code, t, cap, s] = b;
+    match code {
+        0.0 => Ok(Boost::Armed),
+        1.0 => Ok(Boost::Hold { since: t }),
+        2.0 | 3.0 if cap >= 0.0 => Ok(Boost::Back {
+            at: t,
+            cap,
+            below_since: (code == 3.0).then_some(s),
+        }),
+        _ => Err(format!(
+            "serialized boost {b:?} is not one of the converter's boost states"
+        )),
     }
 }
 

@@ -62,6 +62,11 @@ pub const P_INERTIA: u32 = 19;
 pub const P_LIM: u32 = 20;
 pub const F_M: u32 = 21;
 pub const T_G: u32 = 22;
+pub const T_BOOST: u32 = 23;
+pub const P_RATE_BACK: u32 = 24;
+pub const P_AVAIL: u32 = 25;
+pub const P_SUST: u32 = 26;
+pub const BOOST_REMAINING: u32 = 27;
 
 pub const VARIABLES: &[VarDef] = &[
     real(
@@ -293,5 +298,58 @@ pub const VARIABLES: &[VarDef] = &[
         (None, None),
         "1",
         "Electromagnetic torque P_g/omega (pu)",
+    ),
+    // The capability bound, appended so that earlier value references stay.
+    real(
+        "t_boost",
+        T_BOOST,
+        Parameter,
+        Tunable,
+        Some(10.0),
+        (Some(0.0), Some(600.0)),
+        "s",
+        "Longest time the droop above P_avail may draw on the shaft's kinetic energy; \
+         re-granted once P_ref + droop has stayed at or below P_avail this long",
+    ),
+    real(
+        "P_rate_back",
+        P_RATE_BACK,
+        Parameter,
+        Tunable,
+        Some(0.2),
+        (Some(1e-6), Some(100.0)),
+        "1/s",
+        "Rate at which the droop above P_avail is taken back after t_boost (pu/s)",
+    ),
+    real(
+        "P_avail",
+        P_AVAIL,
+        Input,
+        Continuous,
+        Some(1e3),
+        (None, None),
+        "1",
+        "Largest steady power the turbine can give now (pu; connect to VSHP.P_avail): \
+         bounds P_ref + droop, never below P_min; the default 1e3 means unconnected",
+    ),
+    real(
+        "P_sust",
+        P_SUST,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "Sustained part P_ref + droop after the capability bound P_avail (pu)",
+    ),
+    real(
+        "boost_remaining",
+        BOOST_REMAINING,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "s",
+        "Seconds of boost above P_avail the unit can still give (t_boost when armed, 0 after the hold)",
     ),
 ];

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{ad8e39e2-0541-ac5c-9ddc-a4a55ad35218}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits and a speed guard; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{f643cb37-a168-63da-dc22-3aee22d48cc8}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits and a speed guard; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -91,6 +91,21 @@
     <ScalarVariable name="T_g" valueReference="22" description="Electromagnetic torque P_g/omega (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="t_boost" valueReference="23" description="Longest time the droop above P_avail may draw on the shaft&apos;s kinetic energy; re-granted once P_ref + droop has stayed at or below P_avail this long" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0.0" max="600.0" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_rate_back" valueReference="24" description="Rate at which the droop above P_avail is taken back after t_boost (pu/s)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="1e-6" max="100.0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_avail" valueReference="25" description="Largest steady power the turbine can give now (pu; connect to VSHP.P_avail): bounds P_ref + droop, never below P_min; the default 1e3 means unconnected" causality="input">
+      <Real unit="1" start="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_sust" valueReference="26" description="Sustained part P_ref + droop after the capability bound P_avail (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="boost_remaining" valueReference="27" description="Seconds of boost above P_avail the unit can still give (t_boost when armed, 0 after the hold)" causality="output" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -102,6 +117,8 @@
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -112,6 +129,8 @@
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,0 +1,85 @@
+"""Bit-for-bit comparison of two builds of Generator.fmu at their common
+interface: frequency events with droop, virtual inertia and the speed guard
+acting (input ramps through fmi2SetRealInputDerivatives and steps through
+fmi2SetReal), every common output at every communication point. Inputs the
+old build lacks keep their defaults in the new one. Prints the largest
+difference; exits 1 if any output is not the same bits.
+
+    .venv/bin/python scripts/compare_converter_fmus.py OLD.fmu NEW.fmu
+"""
+
+import argparse
+import sys
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+DT, T_END = 0.01, 30.0
+
+# (time, kind, variable, value): "set" = fmi2SetReal, "rate" = an input derivative.
+EVENTS = {
+    "dip_with_inertia_into_the_guard": (
+        {"P_ref": 0.7, "H_v": 4.0},
+        [(1.0, "rate", "f_grid", -0.005), (3.0, "rate", "f_grid", 0.0),
+         (2.0, "rate", "omega", -0.03), (7.0, "rate", "omega", 0.0),
+         (10.0, "rate", "f_grid", 0.0025), (12.0, "rate", "omega", 0.03),
+         (17.0, "rate", "omega", 0.0), (14.0, "rate", "f_grid", 0.0)],
+    ),
+    "steps_with_dead_band_and_built_in_step": (
+        {"P_ref": 0.6, "H_v": 2.0, "dz": 0.001, "P_step": 0.2, "t_step": 4.005},
+        [(1.0, "set", "f_grid", 0.99), (6.0, "set", "omega", 0.85),
+         (9.0, "set", "f_grid", 1.004), (12.0, "set", "P_ref", 1.2),
+         (15.0, "set", "omega", 1.0), (20.0, "set", "f_grid", 0.97)],
+    ),
+}
+
+
+def run(unzipdir, md, names, start, events):
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="cmp")
+    s.instantiate()
+    s.setupExperiment(tolerance=1e-8, startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([vr[k] for k in start], list(start.values()))
+    s.exitInitializationMode()
+    vrs = [vr[n] for n in names]
+    rows = [s.getReal(vrs)]
+    for k in range(round(T_END / DT)):
+        for t, kind, name, value in events:
+            if round(t / DT) == k:
+                if kind == "set":
+                    s.setReal([vr[name]], [value])
+                else:
+                    s.setRealInputDerivatives([vr[name]], [1], [value])
+        s.doStep(k * DT, DT)
+        rows.append(s.getReal(vrs))
+    s.terminate()
+    s.freeInstance()
+    return np.array(rows)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("old")
+    ap.add_argument("new")
+    a = ap.parse_args()
+    mds = [read_model_description(p) for p in (a.old, a.new)]
+    dirs = [extract(p) for p in (a.old, a.new)]
+    outs = [{v.name for v in md.modelVariables if v.causality == "output"} for md in mds]
+    names = sorted(outs[0] & outs[1])
+    worst, identical = 0.0, True
+    for label, (start, events) in EVENTS.items():
+        y = [run(d, md, names, start, events) for d, md in zip(dirs, mds)]
+        diff = np.abs(y[0] - y[1]).max()
+        same = np.array_equal(y[0].view(np.uint64), y[1].view(np.uint64))
+        worst, identical = max(worst, diff), identical and same
+        print(f"{label}: max |difference| = {diff:.3g}, bit-identical {same}, "
+              f"over {len(names)} outputs x {len(y[0])} points")
+    print(f"largest difference: {worst:.3g}, bit-identical {identical}")
+    sys.exit(0 if identical else 1)
+
+
+if __name__ == "__main__":
+    main()

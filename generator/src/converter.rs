@@ -185,13 +185,22 @@ impl Params {
         ]
     }
 
-    /// The first time in `(a, b]` at which "the sustained part is above the
-    /// bound" differs from what it is at `a`. Between kinks the excess is
-    /// linear in time (inputs on ramps), so the ends of the linear pieces
-    /// miss no crossing; bisection then brackets it to rounding and returns
-    /// the bracket's end on the new side.
-    fn crossing(&self, u0: &Inputs, rate: &Inputs, t0: f64, a: f64, b: f64) -> Option<f64> {
-        let above = |t: f64| self.excess(&u0.along(rate, t - t0)) > 0.0;
+    /// The first time in `(a, b]` at which "the excess is above `level`"
+    /// (a linear function of time) differs from what it is at `a`. Between
+    /// kinks the excess is linear in time (inputs on ramps), so the ends of
+    /// the linear pieces miss no crossing; bisection then brackets it to
+    /// rounding and returns the bracket's end on the new side.
+    #[allow(clippy::too_many_arguments)] // one search, its data named
+    fn crossing(
+        &self,
+        u0: &Inputs,
+        rate: &Inputs,
+        t0: f64,
+        a: f64,
+        b: f64,
+        level: impl Fn(f64) -> f64,
+    ) -> Option<f64> {
+        let above = |t: f64| self.excess(&u0.along(rate, t - t0)) > level(t);
         let side = above(a);
         let mut ends = [b; 4];
         for (e, k) in ends.iter_mut().zip(self.kinks(u0, rate, t0)) {
@@ -260,7 +269,10 @@ impl Boost {
     /// How far the sustained part may be above the bound at `t`.
     pub fn cap(&self, p: &Params, t: f64) -> f64 {
         match *self {
-            Boost::Back { at, cap, .. } => (cap - p.P_rate_back * (t - at)).max(0.0),
+            Boost::Back { at, cap, .. } if t < ramp_end(p, at, cap) => {
+                (cap - p.P_rate_back * (t - at)).max(0.0)
+            }
+            Boost::Back { .. } => 0.0,
             Boost::Armed | Boost::Hold { .. } => f64::INFINITY,
         }
     }
@@ -304,17 +316,31 @@ impl Boost {
         }
     }
 
-    /// The next time in `(t, t1]` at which a transition is due, or `t1`.
+    /// The next time in `(t, t1]` at which a transition is due or the
+    /// sustained part has a kink of the boost's making (the ramp back ends,
+    /// or the excess meets the falling cap), or `t1`: pieces without them
+    /// integrate alike whatever the communication steps.
+    #[allow(clippy::too_many_arguments)] // one search, its data named
     fn next_event(&self, p: &Params, u0: &Inputs, rate: &Inputs, t0: f64, t: f64, t1: f64) -> f64 {
-        let end = match *self {
+        let (mut end, ramp) = match *self {
             Boost::Hold { since } => return (since + p.t_boost).min(t1),
+            Boost::Armed => (t1, None),
             Boost::Back {
-                below_since: Some(s),
-                ..
-            } => (s + p.t_boost).min(t1),
-            Boost::Armed | Boost::Back { .. } => t1,
+                at,
+                cap,
+                below_since,
+            } => {
+                let rearm = below_since.map_or(t1, |s| (s + p.t_boost).min(t1));
+                let falling = t < ramp_end(p, at, cap);
+                (rearm, falling.then_some((at, cap)))
+            }
         };
-        p.crossing(u0, rate, t0, t, end).unwrap_or(end)
+        if let Some((at, cap)) = ramp {
+            end = end.min(ramp_end(p, at, cap));
+            let line = |t: f64| cap - p.P_rate_back * (t - at);
+            end = p.crossing(u0, rate, t0, t, end, line).unwrap_or(end);
+        }
+        p.crossing(u0, rate, t0, t, end, |_| 0.0).unwrap_or(end)
     }
 
     /// Re-anchored at `t`, so that a `P_rate_back` changed between steps
@@ -325,6 +351,11 @@ impl Boost {
             (*at, *cap) = (t, now);
         }
     }
+}
+
+/// When the cap, `cap` at `at`, has fallen to zero.
+fn ramp_end(p: &Params, at: f64, cap: f64) -> f64 {
+    at + cap / p.P_rate_back
 }
 
 /// The controls over a communication step, inputs on their ramps from `t0`.

@@ -1,9 +1,12 @@
 """Generator.fmu as the unit's converter (docs/model.md §13), alone through
 FMPy, against numbers worked out here from the control law: droop share,
-virtual inertia on a frequency ramp, the speed guard's formula, refusals."""
+virtual inertia on a frequency ramp, the speed guard's formula, the
+capability bound and its boost, refusals."""
 
+import math
 import sys
 
+import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
@@ -51,11 +54,11 @@ def run(c, seconds):
         c.step(DT)
 
 
-def test_validates_with_the_three_inputs():
+def test_validates_with_the_four_inputs():
     assert validate_fmu(str(cc.GENERATOR)) == []
     md = read_model_description(str(cc.GENERATOR))
     inputs = sorted(v.name for v in md.modelVariables if v.causality == "input")
-    assert inputs == ["P_ref", "f_grid", "omega"]
+    assert inputs == ["P_avail", "P_ref", "f_grid", "omega"]
     assert md.coSimulation.modelIdentifier == "Generator"
     assert md.coSimulation.canInterpolateInputs
 
@@ -137,6 +140,9 @@ def refused(c, call, *words):
     ("f_grid", 2.0, ["f_grid", "2", "1.5"]),
     ("T_f", 0.0, ["T_f", "0"]),
     ("P_rate", 0.0, ["P_rate", "0"]),
+    ("t_boost", 601.0, ["t_boost", "601", "600"]),
+    ("P_rate_back", 0.0, ["P_rate_back", "0", "100"]),
+    ("P_avail", float("inf"), ["P_avail", "inf"]),
 ])
 def test_bad_values_between_steps_are_refused_and_change_nothing(converter, name, value, words):
     c = converter({"P_ref": 0.7})
@@ -187,3 +193,164 @@ def test_bad_input_matrix_between_steps(converter, name, label, value):
     before = c.get(*outputs)
     refused(c, lambda: c.set(name, value), name)
     assert c.get(*outputs) == before
+
+
+# The capability bound (docs/model.md §13, "Capability").
+
+def outputs(c):
+    return [v.name for v in c.md.modelVariables if v.causality == "output"]
+
+
+def frequency_event(c, dt=DT, until=20.0):
+    """A dip at 0.5 %/s to 0.98 with the speed falling into the guard and
+    back, scripted by time so that any step size sees the same inputs;
+    every output at every common communication point (every 0.02 s)."""
+    events = {1.0: ("f_grid", -0.005), 5.0: ("f_grid", 0.0), 2.0: ("omega", -0.03),
+              7.0: ("omega", 0.0), 10.0: ("omega", 0.03), 15.0: ("omega", 0.0)}
+    every = round(0.02 / dt)
+    names = outputs(c)
+    rows = [c.get(*names)]
+    for k in range(round(until / dt)):
+        for t, (name, rate) in events.items():
+            if round(t / dt) == k:
+                c.set_rate(name, rate)
+        c.step(dt)
+        if (k + 1) % every == 0:
+            rows.append(c.get(*names))
+    return np.array(rows)
+
+
+def test_a_large_p_avail_is_unconnected_bit_for_bit(converter):
+    """Droop, inertia and the guard all act; P_avail = 1e3 (the default) and
+    1e9 give the same bits in every output, and nothing is bounded."""
+    start = {"P_ref": 0.7, "H_v": 4.0}
+    default = frequency_event(converter(start))
+    huge = frequency_event(converter({**start, "P_avail": 1e9}))
+    assert default.view(np.uint64).tolist() == huge.view(np.uint64).tolist()
+    c = converter(start)
+    names = outputs(c)
+    col = {n: default[:, names.index(n)] for n in names}
+    assert col["P_droop"].max() == pytest.approx(0.4, abs=1e-12)
+    assert col["P_inertia"].max() == pytest.approx(0.04, rel=1e-6)
+    assert col["P_lim"].min() == pytest.approx(1.1 * 0.5, abs=1e-12)   # the guard at omega 0.85
+    at_9s = round(9.0 / 0.02)   # the guard holds P_g at 0.55 against P* = 1.1
+    assert (col["P_g"][at_9s], col["P_star"][at_9s]) == pytest.approx((0.55, 1.1), abs=1e-9)
+    assert list(col["boost_remaining"]) == [10.0] * len(default)
+
+
+P_REF, P_AVAIL, F_DIP, T_DIP = 0.7, 0.8, 0.99, 1.0   # 0.7 + 20*0.01 = 0.9: 0.1 above
+
+
+def boost_closed_form(t, t_boost=10.0, rate_back=0.2, T_p=0.1, P_rate=1.0):
+    """P_g after the frequency step at T_DIP: rate-limited at P_rate until the
+    lag's slope falls to it, then the lag towards 0.9; from the hold's end the
+    lag behind the target 0.9 - rate_back*tau, then behind the bound 0.8."""
+    tau = t - T_DIP
+    high = P_REF + 20 * (1 - F_DIP)
+    t_r = (high - P_REF - P_rate * T_p) / P_rate    # rate limit until (high - P_g)/T_p = P_rate
+    if tau <= 0:
+        return P_REF
+    if tau <= t_r:
+        return P_REF + P_rate * tau
+    if tau <= t_boost:
+        return high - P_rate * T_p * math.exp(-(tau - t_r) / T_p)
+    at_end = high - P_rate * T_p * math.exp(-(t_boost - t_r) / T_p)
+    s = tau - t_boost
+    t_ramp = (high - P_AVAIL) / rate_back
+
+    def ramp(s):
+        # Lag behind high - rate_back*s from at_end (dP_g/dt stays below P_rate).
+        return (high - rate_back * s + rate_back * T_p * (1 - math.exp(-s / T_p))
+                + (at_end - high) * math.exp(-s / T_p))
+    if s <= t_ramp:
+        return ramp(s)
+    return P_AVAIL + (ramp(t_ramp) - P_AVAIL) * math.exp(-(s - t_ramp) / T_p)
+
+
+def test_droop_above_p_avail_is_held_for_t_boost_then_ramped_back(converter):
+    c = converter({"P_ref": P_REF, "P_avail": P_AVAIL})
+    assert c.get("P_g", "P_sust", "boost_remaining") == [P_REF, P_REF, 10.0]
+    run(c, T_DIP)
+    c.set("f_grid", F_DIP)
+    worst = 0.0
+    while c.t < 13.0 - 1e-9:
+        c.step(DT)
+        P_g, P_sust, left = c.get("P_g", "P_sust", "boost_remaining")
+        tau = c.t - T_DIP
+        worst = max(worst, abs(P_g - boost_closed_form(c.t)))
+        assert left == pytest.approx(max(10.0 - tau, 0.0), abs=1e-9)
+        assert P_sust == pytest.approx(0.8 + min(0.1, max(0.1 - 0.2 * (tau - 10.0), 0.0)),
+                                       abs=1e-12)
+    assert worst < 1e-9
+
+
+def test_boost_trajectory_agrees_with_scipy(converter):
+    """The same event integrated by scipy from the control law (the target
+    0.9 in the hold, then the ramp back to 0.8), piece by piece between the
+    kinks at 11 s and 11.5 s, at a tolerance far below the check."""
+    from scipy.integrate import solve_ivp
+
+    def target(t):
+        return 0.8 + min(0.1, max(0.1 - 0.2 * (t - T_DIP - 10.0), 0.0))
+
+    def rhs(t, y):
+        return [min(max((target(t) - y[0]) / 0.1, -1.0), 1.0)]
+
+    times = T_DIP + DT * np.arange(1, 651)          # 1.02 .. 14.0
+    y, ref = [P_REF], np.empty_like(times)
+    for a, b in [(T_DIP, 11.0), (11.0, 11.5), (11.5, 14.0)]:
+        sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=1e-12, atol=1e-13,
+                        dense_output=True, max_step=0.01)
+        inside = (times > a + 1e-9) & (times <= b + 1e-9)
+        ref[inside] = sol.sol(np.minimum(times[inside], b))[0]
+        y = sol.y[:, -1]
+    c = converter({"P_ref": P_REF, "P_avail": P_AVAIL})
+    run(c, T_DIP)
+    c.set("f_grid", F_DIP)
+    got = []
+    for _ in times:
+        c.step(DT)
+        got.append(c.get("P_g")[0])
+    assert np.max(np.abs(np.array(got) - ref)) < 1e-9
+
+
+def test_inertia_passes_above_p_avail(converter):
+    """Starting above the bound is dispatch: P_g starts at P_avail, with no
+    boost; a frequency ramp's inertia share still comes on top."""
+    c = converter({"P_ref": 0.7, "P_avail": 0.75, "f_grid": 0.99, "H_v": 4.0})
+    assert c.get("P_g", "P_sust", "boost_remaining") == [0.75, 0.75, 0.0]
+    c.set_rate("f_grid", -0.005)
+    run(c, 2.0)
+    P_g, P_sust, P_inertia = c.get("P_g", "P_sust", "P_inertia")
+    assert P_sust == 0.75
+    assert P_inertia == pytest.approx(0.04, rel=1e-9)
+    assert P_g == pytest.approx(0.79, abs=1e-8)
+
+
+def chopped(c, dt):
+    """A frequency ramp (set at 0.7 s, ended at 5.6 s: on every grid used)
+    taking P_ref + droop across the bound at 4.355 s; the hold ends at
+    14.355 s and the ramp back at 14.4795 s, on no grid of 7, 10 or 20 ms.
+    P_g, P_sust, boost_remaining every 0.14 s."""
+    plan = {round(0.7 / dt): -0.001, round(5.6 / dt): 0.0}
+    every = round(0.14 / dt)
+    rows = []
+    for k in range(round(16.1 / dt)):
+        if k in plan:
+            c.set_rate("f_grid", plan[k])
+        c.step(dt)
+        if (k + 1) % every == 0:
+            rows.append(c.get("P_g", "P_sust", "boost_remaining"))
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.007])
+def test_boost_does_not_depend_on_the_communication_steps(converter, dt):
+    start = {"P_ref": 0.7, "P_avail": 0.7731, "H_v": 2.0}
+    reference = chopped(converter(start), 0.02)
+    other = chopped(converter(start), dt)
+    # The run crosses every phase: armed, hold, ramp back, at the bound.
+    left = reference[:, 2]
+    assert left[0] == 10.0 and 0 < left[40] < 10 and left[-1] == 0.0
+    assert reference[-1, 1] == pytest.approx(0.798 - 0.0249, abs=1e-12)
+    assert np.max(np.abs(other - reference)) < 1e-9

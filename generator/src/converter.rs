@@ -719,6 +719,31 @@ mod tests {
         }
     }
 
+    /// P_rate_back changed during the ramp back acts from the change on,
+    /// without a jump of the sustained part.
+    #[test]
+    fn a_new_p_rate_back_takes_the_rest_of_the_ramp_from_where_it_is() {
+        let dip = Inputs {
+            f_grid: 0.99,
+            P_avail: 0.8,
+            ..at(0.7)
+        };
+        let p = Params {
+            t_boost: 1.0,
+            ..defaults()
+        };
+        let mut r = Run::new(p, &Inputs { f_grid: 1.0, ..dip });
+        r.held(1.3, dip);
+        // The hold ended at 1 s: the cap fell from 0.1 at 0.2 pu/s for 0.3 s.
+        assert!((r.signals(&dip).P_sust - 0.84).abs() < 1e-12);
+        r.p.P_rate_back = 0.05;
+        assert!((r.signals(&dip).P_sust - 0.84).abs() < 1e-12);
+        r.held(1.7, dip);
+        assert!((r.signals(&dip).P_sust - 0.82).abs() < 1e-12);
+        r.held(2.5, dip);
+        assert!((r.signals(&dip).P_sust - 0.8).abs() < 1e-12);
+    }
+
     /// After the hold, a new boost needs t_boost at or below the bound
     /// without interruption: a dip 7 s after the recovery gets none.
     #[test]

@@ -391,6 +391,38 @@ mod tests {
     }
 
     #[test]
+    fn the_boost_round_trips_in_every_phase_and_garbage_is_refused() {
+        let mut c = Converter::new();
+        c.set_real(P_AVAIL, 0.55, Phase::Setup).unwrap();
+        c.exit_initialization(&mut |_| {}).unwrap();
+        c.set_real(F_GRID, 0.99, Phase::Stepping).unwrap();
+        let mut phases = Vec::new();
+        for t_end in [1.0, 11.0, 12.0] {
+            let t0 = c.time;
+            let n = ((t_end - t0) / 0.02).round() as usize;
+            for k in 0..n {
+                c.do_step(t0 + k as f64 * 0.02, 0.02, &mut |_| {}).unwrap();
+            }
+            if t_end == 11.0 {
+                c.set_real(F_GRID, 1.0, Phase::Stepping).unwrap();
+            }
+            let mut bytes = Vec::new();
+            c.serialize(&mut bytes);
+            assert_eq!(Converter::deserialize(&bytes).unwrap(), c);
+            phases.push(boost_to_floats(&c.boost)[0]);
+        }
+        // Hold; ramping back, above the bound; back at or below it.
+        assert_eq!(phases, [1.0, 2.0, 3.0]);
+        for bad in [
+            [4.0, 0.0, 0.0, 0.0],
+            [2.0, 1.0, -0.1, 0.0],
+            [0.5, 0.0, 0.0, 0.0],
+        ] {
+            assert!(boost_from_floats(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
     fn inconsistent_guard_is_refused_between_steps_and_leaves_the_state() {
         let mut c = Converter::new();
         c.exit_initialization(&mut |_| {}).unwrap();

@@ -354,3 +354,20 @@ def test_boost_does_not_depend_on_the_communication_steps(converter, dt):
     assert left[0] == 10.0 and 0 < left[40] < 10 and left[-1] == 0.0
     assert reference[-1, 1] == pytest.approx(0.798 - 0.0249, abs=1e-12)
     assert np.max(np.abs(other - reference)) < 1e-9
+
+
+def test_state_restore_in_the_hold_continues_bit_for_bit_across_its_end(converter):
+    c = converter({"P_ref": P_REF, "P_avail": P_AVAIL, "t_boost": 1.0})
+    c.set("f_grid", F_DIP)
+    run(c, 0.5)
+    state = c.fmu.serializeFMUstate(c.fmu.getFMUstate())
+    t0 = c.t
+    names = ("P_g", "P_sust", "boost_remaining")
+    run(c, 0.8)
+    first = c.get(*names)
+    assert first[2] == 0.0 and first[1] == pytest.approx(0.84, abs=1e-12)   # ramping back
+    c.fmu.setFMUstate(c.fmu.deSerializeFMUstate(state))
+    c.t = t0
+    assert c.get("boost_remaining") == pytest.approx([0.5], abs=1e-12)
+    run(c, 0.8)
+    assert c.get(*names) == first

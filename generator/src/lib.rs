@@ -2,12 +2,14 @@
 //! Co-Simulation FMU (Generator.fmu), for coupling with VSHP.fmu (internal
 //! shaft: VSHP owns the inertia) and a grid model.
 //!
-//! Inputs: grid frequency `f_grid`, set-point `P_ref`, turbine speed `omega`.
-//! The set-point gets a droop share on the frequency deviation (with a dead
-//! band) and a virtual inertia share on the filtered frequency's derivative,
-//! is limited by the rating and by a speed guard that cuts the power as the
-//! turbine slows towards stall, and the drawn power `P_g` follows it through
-//! a rate-limited first-order lag; the grid receives `P_e = P_g` (lossless).
+//! Inputs: grid frequency `f_grid`, set-point `P_ref`, turbine speed `omega`,
+//! the turbine's capability `P_avail`. The set-point gets a droop share on the
+//! frequency deviation (with a dead band), bounded by `P_avail` except for a
+//! timed boost, and a virtual inertia share on the filtered frequency's
+//! derivative, is limited by the rating and by a speed guard that cuts the
+//! power as the turbine slows towards stall, and the drawn power `P_g` follows
+//! it through a rate-limited first-order lag; the grid receives `P_e = P_g`
+//! (lossless).
 //! The physics is in [`converter`]; every FMI rule is checked by the generic
 //! layer of the `vshp` crate, which this crate links without its hydropower
 //! exports (`default-features = false`).

@@ -190,7 +190,6 @@ impl Params {
     /// kinks the excess is linear in time (inputs on ramps), so the ends of
     /// the linear pieces miss no crossing; bisection then brackets it to
     /// rounding and returns the bracket's end on the new side.
-    #[allow(clippy::too_many_arguments)] // one search, its data named
     fn crossing(
         &self,
         u0: &Inputs,
@@ -320,7 +319,6 @@ impl Boost {
     /// sustained part has a kink of the boost's making (the ramp back ends,
     /// or the excess meets the falling cap), or `t1`: pieces without them
     /// integrate alike whatever the communication steps.
-    #[allow(clippy::too_many_arguments)] // one search, its data named
     fn next_event(&self, p: &Params, u0: &Inputs, rate: &Inputs, t0: f64, t: f64, t1: f64) -> f64 {
         let (mut end, ramp) = match *self {
             Boost::Hold { since } => return (since + p.t_boost).min(t1),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{0f4f02fc-d272-e4ad-0612-7d1cbaf5b954}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits, a speed guard and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{a8d983e1-901f-2767-ee51-f7fa5d5023fe}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits, a speed guard and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -73,7 +73,7 @@
     <ScalarVariable name="P_e" valueReference="16" description="Power delivered to the grid (pu; lossless, equals P_g)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_star" valueReference="17" description="Set-point P_ref + droop + virtual inertia, before the limits (pu)" causality="output" initial="calculated">
+    <ScalarVariable name="P_star" valueReference="17" description="Set-point P_sust + virtual inertia, before the power limits (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="P_droop" valueReference="18" description="Droop share K_f*dz(1 - f_grid) of the set-point (pu)" causality="output" initial="calculated">

@@ -717,6 +717,66 @@ mod tests {
         }
     }
 
+    /// A sustained part that pokes above the bound for 10 ms inside one
+    /// step (P_ref rising, f_grid rising out of the dead band at 0.99 s)
+    /// still starts a boost, at the crossing; so does P_avail falling
+    /// through the sustained part inside a step.
+    #[test]
+    fn crossings_inside_a_step_start_the_boost_there() {
+        let p = Params {
+            dz: 0.01,
+            ..defaults()
+        };
+        let u = Inputs {
+            f_grid: 1.0001,
+            P_avail: 0.5985,
+            ..at(0.5)
+        };
+        let rate = Inputs {
+            f_grid: 0.01,
+            P_ref: 0.1,
+            ..Inputs::default()
+        };
+        let mut r = Run::new(p, &u);
+        r.to(0.98, u, rate);
+        assert_eq!(r.boost, Boost::Armed);
+        r.to(1.0, u.along(&rate, r.t), rate);
+        assert!(p.excess(&u.along(&rate, 1.0)) < 0.0);
+        match r.boost {
+            Boost::Hold { since } => assert!((since - 0.985).abs() < 1e-12, "{since}"),
+            b => panic!("{b:?}"),
+        }
+        let u = Inputs {
+            P_avail: 0.6,
+            ..at(0.5)
+        };
+        let rate = Inputs {
+            P_avail: -0.07,
+            ..Inputs::default()
+        };
+        let mut r = Run::new(p, &u);
+        r.to(2.0, u, rate);
+        match r.boost {
+            Boost::Hold { since } => assert!((since - 0.1 / 0.07).abs() < 1e-12, "{since}"),
+            b => panic!("{b:?}"),
+        }
+    }
+
+    /// A negative P_avail bounds at P_min, not below.
+    #[test]
+    fn the_bound_is_never_below_p_min() {
+        let p = Params {
+            P_min: 0.1,
+            ..defaults()
+        };
+        let u = Inputs {
+            P_avail: -0.2,
+            ..at(0.3)
+        };
+        let r = Run::new(p, &u);
+        assert_eq!((r.signals(&u).P_sust, r.x[P_G]), (0.1, 0.1));
+    }
+
     /// P_rate_back changed during the ramp back acts from the change on,
     /// without a jump of the sustained part.
     #[test]

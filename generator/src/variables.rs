@@ -247,7 +247,7 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Set-point P_ref + droop + virtual inertia, before the limits (pu)",
+        "Set-point P_sust + virtual inertia, before the power limits (pu)",
     ),
     real(
         "P_droop",

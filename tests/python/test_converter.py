@@ -201,22 +201,19 @@ def outputs(c):
     return [v.name for v in c.md.modelVariables if v.causality == "output"]
 
 
-def frequency_event(c, dt=DT, until=20.0):
+def frequency_event(c):
     """A dip at 0.5 %/s to 0.98 with the speed falling into the guard and
-    back, scripted by time so that any step size sees the same inputs;
-    every output at every common communication point (every 0.02 s)."""
+    back: every output at every communication point."""
     events = {1.0: ("f_grid", -0.005), 5.0: ("f_grid", 0.0), 2.0: ("omega", -0.03),
               7.0: ("omega", 0.0), 10.0: ("omega", 0.03), 15.0: ("omega", 0.0)}
-    every = round(0.02 / dt)
     names = outputs(c)
     rows = [c.get(*names)]
-    for k in range(round(until / dt)):
+    for k in range(round(20.0 / DT)):
         for t, (name, rate) in events.items():
-            if round(t / dt) == k:
+            if round(t / DT) == k:
                 c.set_rate(name, rate)
-        c.step(dt)
-        if (k + 1) % every == 0:
-            rows.append(c.get(*names))
+        c.step(DT)
+        rows.append(c.get(*names))
     return np.array(rows)
 
 
@@ -233,7 +230,7 @@ def test_a_large_p_avail_is_unconnected_bit_for_bit(converter):
     assert col["P_droop"].max() == pytest.approx(0.4, abs=1e-12)
     assert col["P_inertia"].max() == pytest.approx(0.04, rel=1e-6)
     assert col["P_lim"].min() == pytest.approx(1.1 * 0.5, abs=1e-12)   # the guard at omega 0.85
-    at_9s = round(9.0 / 0.02)   # the guard holds P_g at 0.55 against P* = 1.1
+    at_9s = round(9.0 / DT)   # the guard holds P_g at 0.55 against P* = 1.1
     assert (col["P_g"][at_9s], col["P_star"][at_9s]) == pytest.approx((0.55, 1.1), abs=1e-9)
     assert list(col["boost_remaining"]) == [10.0] * len(default)
 

@@ -90,13 +90,20 @@ valgrind: venv fmu
 paper: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
 
-# Grid study (docs/grid-study.md): ANDES's IEEE 14-bus system with the unit
-# (Generator.fmu as the converter + VSHP.fmu) at bus 8, every turbine model in
-# every case, the checks and the HELICS variant. Summary in results/grid/,
-# figures in docs/figures/grid/. GRID_JOBS runs at a time (default: cores).
-.PHONY: grid
+# Grid study (docs/grid-study.md): ANDES's IEEE 14-bus system with the variable
+# speed unit (Generator.fmu as the converter + VSHP.fmu), the conventional unit (GENROU
+# + HYGOV) and the plant at fixed speed at bus 8; the core set, the sweeps, the
+# overloads, the effective inertia, the unit's capability, the checks and the HELICS
+# variant. Summary in results/grid/, figures in docs/figures/grid/. About an hour on
+# a 2-core machine; GRID_JOBS runs at a time (default: cores).
+.PHONY: grid grid-subset
 grid: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
+
+# The representative subset CI runs (every unit and event once, shortened; the same
+# checks and report), into target/grid-subset/ so the committed study is untouched.
+grid-subset: venv fmu
+	PYTHONPATH=analysis $(PY) -m vshp_grid study --subset --out target/grid-subset/results --figures target/grid-subset/figures --doc target/grid-subset/grid-study.md
 
 # The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
 # whose pytest run covers the same FMU functions): the best-efficiency figure

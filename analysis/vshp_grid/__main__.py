@@ -1,4 +1,4 @@
-"""CLI: `PYTHONPATH=analysis python -m vshp_grid study|run` (docs/grid-study.md)."""
+"""CLI: `PYTHONPATH=analysis python -m vshp_grid study|report|run` (docs/grid-study.md)."""
 
 from __future__ import annotations
 
@@ -13,11 +13,12 @@ from .unit import missing_fmus
 def main(argv=None):
     p = argparse.ArgumentParser(prog="vshp_grid", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
-    s = sub.add_parser("study", help="every model x case, checks, HELICS; summary and doc")
+    s = sub.add_parser("study", help="every run, checks, HELICS; summary, figures and doc")
     s.add_argument("--out", default="results/grid")
     s.add_argument("--figures", default="docs/figures/grid")
     s.add_argument("--doc", default="docs/grid-study.md")
-    s.add_argument("--t-end", type=float, default=master.T_END)
+    s.add_argument("--subset", action="store_true",
+                   help="the representative subset CI runs instead of the full study")
     s.add_argument("--jobs", type=int, default=None, help="runs at a time (default: cores)")
     s.add_argument("--no-helics", action="store_true")
     w = sub.add_parser("report", help="figures and doc again from a study's results")
@@ -25,26 +26,33 @@ def main(argv=None):
     w.add_argument("--figures", default="docs/figures/grid")
     w.add_argument("--doc", default="docs/grid-study.md")
     r = sub.add_parser("run", help="one run; its metrics as JSON")
+    r.add_argument("--unit", default="vshp", choices=master.UNITS)
     r.add_argument("--turbine-model", type=int, default=1, choices=list(master.TURBINE_MODELS))
-    r.add_argument("--case", default="droop", choices=list(master.CASES))
+    r.add_argument("--support", default="droop",
+                   choices=[*master.SUPPORTS, *master.OVERLOADS])
+    r.add_argument("--event", default="trip", choices=list(master.EVENTS))
+    r.add_argument("--T-a", type=float, default=master.T_A)
+    r.add_argument("--p0", type=float, default=master.P0)
     r.add_argument("--t-end", type=float, default=master.T_END)
     args = p.parse_args(argv)
 
     if args.cmd == "report":
-        results, c = study.load(args.out)
-        report.write_all(results, study.summary(results), c, args.doc, args.figures)
+        results, h_eff, c, cap = study.load(args.out)
+        report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures)
         return
     missing = missing_fmus()
     if missing:
         sys.exit(f"missing {', '.join(map(str, missing))}: run `cargo build --release`")
     if args.cmd == "run":
-        res = master.run(args.turbine_model, args.case, args.t_end)
+        res = master.run(master.Spec(args.unit, args.turbine_model, args.support, args.event,
+                                     T_a=args.T_a, p0=args.p0, t_end=args.t_end))
         print(json.dumps({**res.metrics(), "timing": res.timing}, indent=1))
         return
-    results, c = study.run_study(args.t_end, args.jobs, helics=not args.no_helics)
-    c["jobs"] = min(args.jobs or batch.default_jobs(), len(results))
-    study.write(args.out, results, c)
-    report.write_all(results, study.summary(results), c, args.doc, args.figures)
+    results, h_eff, c, cap = study.run_study(not args.subset, args.jobs,
+                                             helics=not args.no_helics)
+    c["jobs"] = args.jobs or batch.default_jobs()
+    study.write(args.out, results, h_eff, c, cap)
+    report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures)
     print(f"grid study: {args.out}/summary.json, {args.doc}", file=sys.stderr)
 
 

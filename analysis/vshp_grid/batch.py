@@ -1,5 +1,5 @@
-"""Several master runs side by side, one process each (ANDES is single-threaded and
-holds the GIL; a run is independent of every other)."""
+"""Several runs side by side, one process each (ANDES is single-threaded and holds
+the GIL; a run is independent of every other)."""
 
 from __future__ import annotations
 
@@ -10,21 +10,21 @@ from concurrent.futures import ProcessPoolExecutor
 from . import master
 
 
-def _one(spec):
-    args, kwargs = spec
-    return master.run(*args, **kwargs)
-
-
 def default_jobs() -> int:
     return max(1, min(int(os.environ.get("GRID_JOBS", "0")) or os.cpu_count() or 1, 8))
 
 
-def run_many(specs, jobs=None):
-    """`specs`: a list of (args, kwargs) of master.run; the Results in that order."""
-    specs = list(specs)
-    jobs = min(jobs or default_jobs(), len(specs))
+def map_jobs(fn, items, jobs=None) -> list:
+    """[fn(x) for x in items], over `jobs` processes (fn must be picklable)."""
+    items = list(items)
+    jobs = min(jobs or default_jobs(), len(items)) if items else 1
     if jobs <= 1:
-        return [_one(s) for s in specs]
+        return [fn(x) for x in items]
     # spawn: a fresh interpreter per worker, whatever FMUs the parent has loaded.
     with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        return list(pool.map(_one, specs))
+        return list(pool.map(fn, items))
+
+
+def run_many(specs, jobs=None) -> list:
+    """master.run of each Spec, in that order."""
+    return map_jobs(master.run, specs, jobs)

@@ -1,21 +1,24 @@
 """The grid study as a HELICS federation: ANDES as the grid federate, the unit (the
 converter FMU and VSHP.fmu) as a unit federate, a broker, each its own process on
-127.0.0.1 (docs/grid-study.md, HELICS).
+127.0.0.1 (docs/grid-study.md, HELICS). For the variable speed unit (`vshp`).
 
-Keys: the grid publishes `grid/f_bus8` (pu); the unit publishes `unit0/P_e` (its
-power command, pu of S_h) and `unit0/stopped` (1 once it stalled).
+Keys: the grid publishes `grid/f_bus8` and `grid/P_inj` (pu); the unit publishes
+`unit0/P_e` (its power command, pu of S_h) and `unit0/stopped` (1 once it stalled).
 
 Timing reproduces the single-process master (vshp_grid.master) call for call. Both
 federates are uninterruptible with a period of dt/2:
 
-- the unit, granted t_k, reads f(t_k), steps, and publishes P_e(t_k+1);
+- the unit, granted t_k, first steps VSHP t_k-1 -> t_k on the injection's line to
+  P_inj(t_k), then reads f(t_k), steps the converter and publishes P_e(t_k+1);
 - the grid, granted t_k + dt/2, reads that P_e, steps ANDES to t_k+1, and publishes
-  f(t_k+1), which the unit reads when it is granted t_k+1.
+  f(t_k+1) and P_inj(t_k+1), which the unit reads when it is granted t_k+1.
 
-f(0) is published in initializing mode. So each side sees exactly the values the
-master hands it, whichever process runs first.
+f(0) and P_inj(0) are published in initializing mode; at the end the unit is granted
+t_n once more for VSHP's last step. So each side sees exactly the values the master
+hands it, whichever process runs first. After a stall the grid runs on with the
+unit's power at zero, as in the master.
 
-    PYTHONPATH=analysis python -m vshp_grid.federation compare --turbine-model 1 --case droop
+    PYTHONPATH=analysis python -m vshp_grid.federation compare
 """
 
 from __future__ import annotations
@@ -28,9 +31,12 @@ import shutil
 import sys
 import tempfile
 import time
+from dataclasses import asdict
+
+import numpy as np
 
 from . import master
-from .grid import Grid
+from .grid import Converter, Grid
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -38,47 +44,60 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import helics_common as hc  # noqa: E402
 import helics_run  # noqa: E402
 
-KEY_F = "grid/f_bus8"
+KEY_F, KEY_P_INJ = "grid/f_bus8", "grid/P_inj"
+NAMES = CONVERTER_OUTPUTS + PLANT_OUTPUTS
 
 
 def _keys(i):
     return f"unit{i}/P_e", f"unit{i}/stopped"
 
 
-def _setup(args):
-    return master.case_setup(args.case, args.turbine_model, **json.loads(args.overrides))
+def _spec(args) -> master.Spec:
+    d = json.loads(args.spec)
+    d["plant"] = tuple(tuple(p) for p in d["plant"])
+    return master.Spec(**d)
 
 
 def grid_federate(args):
     import helics as h
 
     clock = hc.Clock()
-    dist, cfg = _setup(args)
-    dt, n = args.dt, round(args.t_end / args.dt)
-    grid = Grid(cfg.p0, dist, dt)
+    spec = _spec(args)
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
+    grid = Grid(Converter(), spec.p0, spec.event_obj(), dt)
     fed = hc.make_federate("grid", args, dt / 2)
     try:
-        pub_f = h.helicsFederateRegisterGlobalPublication(fed, KEY_F,
-                                                          h.HELICS_DATA_TYPE_DOUBLE, "pu")
+        pubs = [h.helicsFederateRegisterGlobalPublication(fed, key, h.HELICS_DATA_TYPE_DOUBLE,
+                                                          "pu") for key in (KEY_F, KEY_P_INJ)]
         key_p, key_stop = _keys(0)
         sub_p = h.helicsFederateRegisterSubscription(fed, key_p, "pu")
         sub_stop = h.helicsFederateRegisterSubscription(fed, key_stop, "")
+
+        def publish():
+            for pub, v in zip(pubs, (grid.unit_frequency(), grid.unit_power())):
+                h.helicsPublicationPublishDouble(pub, v)
+
         h.helicsFederateEnterInitializingMode(fed)
-        h.helicsPublicationPublishDouble(pub_f, grid.unit_frequency())
+        publish()
         h.helicsFederateEnterExecutingMode(fed)
         clock.mark("executing")
         rows = [[0.0, *grid.sample()]]
+        stopped = False
         for k in range(n):
             t = k * dt
             hc.request(fed, t + dt / 2, "grid")
-            if h.helicsInputIsUpdated(sub_stop) and h.helicsInputGetDouble(sub_stop) > 0:
-                break
-            if not h.helicsInputIsUpdated(sub_p):
-                raise RuntimeError(f"grid: no new P_e at t = {t}")
-            grid.set_unit_power(h.helicsInputGetDouble(sub_p))
+            if not stopped and h.helicsInputIsUpdated(sub_stop) and \
+                    h.helicsInputGetDouble(sub_stop) > 0:
+                # The unit tripped: its power is zero from here on, the grid runs on.
+                stopped = True
+                grid.set_unit_power(0.0)
+            if not stopped:
+                if not h.helicsInputIsUpdated(sub_p):
+                    raise RuntimeError(f"grid: no new P_e at t = {t}")
+                grid.set_unit_power(h.helicsInputGetDouble(sub_p))
             grid.step((k + 1) * dt)
             rows.append([(k + 1) * dt, *grid.sample()])
-            h.helicsPublicationPublishDouble(pub_f, grid.unit_frequency())
+            publish()
         clock.mark("done")
     finally:
         hc.close_federate(fed)
@@ -89,12 +108,14 @@ def unit_federate(args):
     import helics as h
 
     clock = hc.Clock()
-    _, cfg = _setup(args)
-    dt, n = args.dt, round(args.t_end / args.dt)
+    spec = _spec(args)
+    cfg = master.unit_config(spec)
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
     fed = hc.make_federate("unit0", args, dt / 2)
     unit = None
     try:
         sub_f = h.helicsFederateRegisterSubscription(fed, KEY_F, "pu")
+        sub_p_inj = h.helicsFederateRegisterSubscription(fed, KEY_P_INJ, "pu")
         key_p, key_stop = _keys(0)
         pub_p = h.helicsFederateRegisterGlobalPublication(fed, key_p,
                                                           h.HELICS_DATA_TYPE_DOUBLE, "pu")
@@ -102,46 +123,59 @@ def unit_federate(args):
                                                              h.HELICS_DATA_TYPE_DOUBLE, "")
         h.helicsFederateEnterExecutingMode(fed)
         clock.mark("executing")
-        if not h.helicsInputIsUpdated(sub_f):
-            raise RuntimeError("unit0: no f_grid at t = 0")
-        f_grid = h.helicsInputGetDouble(sub_f)
+
+        def read(sub, what, t):
+            if not h.helicsInputIsUpdated(sub):
+                raise RuntimeError(f"unit0: no new {what} at t = {t}")
+            return h.helicsInputGetDouble(sub)
+
+        f_grid = read(sub_f, "f_grid", 0.0)
+        read(sub_p_inj, "P_inj", 0.0)
         unit = Unit(cfg, f0=f_grid)
-        names = CONVERTER_OUTPUTS + PLANT_OUTPUTS
-        rows = [[0.0, *(unit.outputs()[c] for c in names)]]
+        rows = [[0.0, *(unit.outputs()[c] for c in NAMES)]]
+
+        def plant_step(t):
+            """VSHP's half of the step that ends at t, granted t."""
+            hc.request(fed, t, "unit0")
+            ok = unit.step_plant(t - dt, dt, read(sub_p_inj, "P_inj", t))
+            out = unit.outputs() if ok else {}
+            rows.append([t, *(out.get(c, float("nan")) for c in NAMES)])
+            return ok
+
         for k in range(n):
             t = k * dt
             if k > 0:
-                hc.request(fed, t, "unit0")
-                if not h.helicsInputIsUpdated(sub_f):
-                    raise RuntimeError(f"unit0: no new f_grid at t = {t}")
-                f_grid = h.helicsInputGetDouble(sub_f)
-            if not unit.step(t, dt, f_grid):
+                if not plant_step(t):
+                    h.helicsPublicationPublishDouble(pub_stop, 1.0)
+                    break
+                f_grid = read(sub_f, "f_grid", t)
+            if not unit.step_converter(t, dt, f_grid):
                 h.helicsPublicationPublishDouble(pub_stop, 1.0)
                 break
             h.helicsPublicationPublishDouble(pub_p, unit.power_command())
-            rows.append([(k + 1) * dt, *(unit.outputs()[c] for c in names)])
+        else:
+            plant_step(n * dt)
         clock.mark("done")
         stop = unit.stop
     finally:
         if unit is not None:
             unit.close()
         hc.close_federate(fed)
-    hc.write_result(args.out, {"rows": rows, "clock": clock.marks, "T_a": unit.T_a,
+    hc.write_result(args.out, {"rows": rows, "clock": clock.marks,
                                "stop": None if stop is None else vars(stop)})
 
 
-def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pids=None,
-        **overrides):
-    """One federation run (broker, grid, unit); the master's Result, merged from the
-    federates' rows. `overrides` as for master.run (JSON-able). Every process started
-    is stopped by its pid."""
+def run(spec: master.Spec, timeout=600.0, pids=None) -> master.Result:
+    """One federation run (broker, grid, unit) of a `vshp` Spec; the master's Result,
+    merged from the federates' rows. Every process started is stopped by its pid."""
+    if spec.unit != "vshp":
+        raise ValueError("the federation runs the variable speed unit (unit 'vshp')")
     work = pathlib.Path(tempfile.mkdtemp(prefix="grid_helics_"))
     try:
         port = hc.free_port(span=12)
         net_timeout = max(20.0, timeout / 2)
-        common = ["--broker-port", str(port), "--dt", repr(dt), "--t-end", repr(t_end),
-                  "--timeout", repr(net_timeout), "--turbine-model", str(turbine_model),
-                  "--case", case, "--overrides", json.dumps(overrides)]
+        common = ["--broker-port", str(port), "--timeout", repr(net_timeout),
+                  "--spec", json.dumps(asdict(spec))]
         env_py = [sys.executable, "-m", "vshp_grid.federation"]
         cmds = [("broker", helics_run.broker_command(2, port, net_timeout, timeout)),
                 ("grid", [*env_py, "grid", *common, "--out", str(work / "grid.json")]),
@@ -154,28 +188,39 @@ def run(turbine_model, case, t_end=master.T_END, dt=master.DT, timeout=600.0, pi
     finally:
         shutil.rmtree(work, ignore_errors=True)
     rec = master.Recorder()
-    for a, b in zip(g["rows"], u["rows"]):
+    if len(u["rows"]) > len(g["rows"]):
+        raise RuntimeError(f"{len(g['rows'])} grid rows, {len(u['rows'])} unit rows")
+    for i, a in enumerate(g["rows"]):
+        b = u["rows"][i] if i < len(u["rows"]) else [a[0]] + [float("nan")] * len(NAMES)
         if abs(a[0] - b[0]) > 1e-12:
             raise RuntimeError(f"the federates' rows do not line up: t = {a[0]} vs {b[0]}")
         rec.rows.append([*a, *b[1:]])
-    if len(g["rows"]) != len(u["rows"]):
-        raise RuntimeError(f"{len(g['rows'])} grid rows, {len(u['rows'])} unit rows")
-    dist, _ = master.case_setup(case, turbine_model, **overrides)
     stop = Stop(**u["stop"]) if u["stop"] else None
     executing = max(g["clock"]["executing"], u["clock"]["executing"])
     done = max(g["clock"]["done"], u["clock"]["done"])
-    return master.make_result(turbine_model, case, rec, dist, stop, u["T_a"],
-                              {"startup_s": executing - t_launch, "loop_s": done - executing,
-                               "total_s": t_exit - t_launch,
-                               "returncodes": [p.returncode for p in procs],
-                               "pids": [p.pid for p in procs]})
+    return master.Result(spec, rec.columns(), stalled=stop is not None,
+                         t_stop=None if stop is None else stop.t_last,
+                         stop_message="" if stop is None else stop.message,
+                         timing={"startup_s": executing - t_launch, "loop_s": done - executing,
+                                 "total_s": t_exit - t_launch,
+                                 "returncodes": [p.returncode for p in procs],
+                                 "pids": [p.pid for p in procs]})
 
 
 def max_difference(a: master.Result, b: master.Result) -> float:
-    """Largest |difference| over every recorded column; the times must match."""
+    """Largest |difference| over every recorded column (NaN, a quantity the unit no
+    longer has, must be NaN in both); the times must match."""
     if len(a.data["t"]) != len(b.data["t"]):
         raise ValueError(f"{len(a.data['t'])} rows vs {len(b.data['t'])}")
-    return max(float(abs(a.data[c] - b.data[c]).max()) for c in master.COLUMNS)
+    worst = 0.0
+    for c in master.COLUMNS:
+        x, y = a.data[c], b.data[c]
+        if not np.array_equal(np.isnan(x), np.isnan(y)):
+            return float("inf")
+        ok = ~np.isnan(x)
+        if ok.any():
+            worst = max(worst, float(np.abs(x[ok] - y[ok]).max()))
+    return worst
 
 
 def main(argv=None):
@@ -186,23 +231,20 @@ def main(argv=None):
            "compare": roles.add_parser("compare", help="default: the whole federation, "
                                        "compared with the single-process master")}
     for role, q in sub.items():
-        q.add_argument("--turbine-model", type=int, default=1)
-        q.add_argument("--case", default="droop", choices=list(master.CASES))
         if role == "compare":
-            q.add_argument("--t-end", type=float, default=master.T_END)
+            q.add_argument("--t-end", type=float, default=30.0)
         else:
             hc.add_common_args(q)
-            q.add_argument("--overrides", default="{}",
-                           help="JSON of master.case_setup's overrides, e.g. "
-                                '\'{"converter": {"K_f": 50}}\'')
+            q.add_argument("--spec", required=True, help="JSON of a master.Spec")
     args = p.parse_args(argv or sys.argv[1:] or ["compare"])
     if args.role in ("grid", "unit"):
         (grid_federate if args.role == "grid" else unit_federate)(args)
         return
+    spec = master.Spec("vshp", 1, "droop_inertia", "trip", t_end=args.t_end)
     t0 = time.perf_counter()
-    fed = run(args.turbine_model, args.case, args.t_end)
+    fed = run(spec)
     t1 = time.perf_counter()
-    ref = master.run(args.turbine_model, args.case, args.t_end)
+    ref = master.run(spec)
     print(json.dumps({"max_difference": max_difference(fed, ref), "federation": fed.timing,
                       "federation_wall_s": t1 - t0, "master": ref.timing}, indent=1))
 

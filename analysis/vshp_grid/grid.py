@@ -1,39 +1,101 @@
-"""The power system around the unit: ANDES's IEEE 14-bus case with a converter
-unit at bus 8 (docs/model.md §14), stepped in chunks of one communication step.
+"""The power system around the unit: ANDES's IEEE 14-bus case with the unit at
+bus 8 (docs/grid-study.md), stepped in chunks of one communication step.
 
-The stock case `ieee14/ieee14_solar.xlsx` has the generator at bus 8 replaced by a
-converter (REGCA1 + REECA1 + REPCA1). Here that converter is the grid side of the
-hydropower unit: rated S_h = 100 MW (the system base, so unit pu = system pu), its
-power-flow set-point is the unit's start point, and between chunks the master writes
-the unit's power command into REECA1's `Pref0`. REPCA1's frequency control is off in
-the stock data (Fflag = 0), so all frequency support comes from the unit.
+The unit at bus 8 is one of two kinds of grid device, each rated S_h = 100 MW (the
+system base, so unit pu = system pu) and dispatched at `p0`:
+
+- a converter (`Converter`): the stock case `ieee14/ieee14_solar.xlsx`, whose
+  generator at bus 8 is a REGCA1 + REECA1 + REPCA1 converter. Between chunks the
+  master writes the unit's power command into REECA1's `Pref0`; REECA1's current
+  limit `Imax` is set to a realistic value, so that a fault is a fault. REPCA1's own
+  frequency control is off in the stock data, so all support comes from the unit.
+- a synchronous machine (`Machine`): the stock case `ieee14/ieee14_full.xlsx`, the
+  same system with its GENROU at bus 8, the machine's inertia set to the unit's, and
+  its governor either ANDES's HYGOV (the conventional unit, B0) or a pass-through of
+  a mechanical power given from outside through `paux0` (the plant at fixed speed,
+  B1, and the probe machine of the effective-inertia search).
 """
 
 from __future__ import annotations
 
 import logging
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-CASE = "ieee14/ieee14_solar.xlsx"
+CONVERTER_CASE = "ieee14/ieee14_solar.xlsx"
+MACHINE_CASE = "ieee14/ieee14_full.xlsx"
 F_N = 60.0          # Hz
 S_BASE = 100.0      # MVA, ANDES's system base
 S_H = 100.0         # MW, the unit's rating
 UNIT_BUS = 8
-UNIT_PV = 5         # the static generator the converter REGCA1_1 stands on
+UNIT_PV = 5         # the static generator of bus 8
+UNIT_GENROU = "GENROU_5"
+UNIT_TGOV = "TGOV1_5"
+UNIT_GOV = "GOV_unit"
+SLACK_TGOV = "TGOV1_1"
 UNIT_BUSFREQ = "BusFreq_unit"
-LOAD_BUS9 = "PQ_6"  # the load at bus 9
+LOAD_BUS9 = "PQ_6"
+# A converter's current limit (pu of its rating): grid codes ask for 1.0-1.2 pu.
+I_MAX = 1.2
+# The lag of the pass-through governor (s): about one communication step, so that
+# ANDES's trapezoidal rule sees a smooth input instead of a step every chunk.
+T_PAUX = 0.02
 
 
 @dataclass(frozen=True)
-class Disturbance:
-    """A step of constant-power load `amount_mw` at the load `load` at time `t`."""
+class Event:
+    """The disturbance, at time `t`:
 
-    amount_mw: float = 30.0
+    - `load`: a step of constant-power load `amount_mw` at the load `load`;
+    - `trip`: the synchronous generator `gen` is disconnected (its power, inertia and
+      governor leave with it);
+    - `fault`: a bolted three-phase fault at bus `bus`, cleared after `duration` s.
+    """
+
+    kind: str
     t: float = 2.0
+    amount_mw: float = 30.0
     load: str = LOAD_BUS9
+    gen: str = "GENROU_4"
+    bus: int = 7
+    duration: float = 0.15
+
+    def add_to(self, ss):
+        if self.kind == "load":
+            ss.add("Alter", dict(model="PQ", dev=self.load, src="Ppf", attr="v",
+                                 method="+", amount=self.amount_mw / S_BASE, t=self.t))
+        elif self.kind == "trip":
+            ss.add("Toggle", dict(model="GENROU", dev=self.gen, t=self.t))
+        elif self.kind == "fault":
+            ss.add("Fault", dict(bus=self.bus, tf=self.t, tc=self.t + self.duration,
+                                 xf=1e-4, rf=0.0))
+        else:
+            raise ValueError(f"unknown event kind {self.kind!r}")
+
+    def label(self) -> str:
+        return {"load": f"+{self.amount_mw:g} MW load at bus 9",
+                "trip": f"trip of {self.gen}",
+                "fault": f"3-phase fault at bus {self.bus}, cleared after "
+                         f"{1e3 * self.duration:.0f} ms"}[self.kind]
+
+
+@dataclass(frozen=True)
+class Converter:
+    """The converter at bus 8 (the variable speed unit's grid side)."""
+
+    i_max: float = I_MAX
+
+
+@dataclass(frozen=True)
+class Machine:
+    """A GENROU at bus 8 with inertia `M` = 2H = T_a (s). `governor`: "hygov" (ANDES's
+    HYGOV with the parameters `hygov`) or "paux" (mechanical power from outside)."""
+
+    M: float
+    governor: str
+    hygov: dict = field(default_factory=dict)
 
 
 def _andes():
@@ -43,38 +105,62 @@ def _andes():
     return andes
 
 
+def _load(andes, case):
+    with warnings.catch_warnings():
+        # ANDES's spreadsheet reader calls pandas in ways pandas 3 deprecates.
+        warnings.simplefilter("ignore", FutureWarning)
+        warnings.simplefilter("ignore", DeprecationWarning)
+        return andes.load(andes.get_case(case), setup=False, no_output=True,
+                          default_config=True)
+
+
 class Grid:
-    """One ANDES system, power flow solved, ready to step from t = 0.
+    """One ANDES system with the unit `unit` (Converter or Machine) at bus 8, power
+    flow solved, ready to step from t = 0. `p0` is the unit's dispatch (pu of S_h);
+    `event` (or None) is scheduled as an ANDES event, so it falls on a step boundary."""
 
-    `p0` is the unit's initial power (pu of S_h). `disturbance` (or None) is
-    scheduled as an ANDES Alter event, so it falls exactly on a step boundary.
-    """
-
-    def __init__(self, p0=0.6, disturbance: Disturbance | None = Disturbance(), dt=0.02):
+    def __init__(self, unit, p0=0.6, event: Event | None = None, dt=0.02):
         andes = _andes()
-        with warnings.catch_warnings():
-            # ANDES's spreadsheet reader calls pandas in ways pandas 3 deprecates.
-            warnings.simplefilter("ignore", FutureWarning)
-            warnings.simplefilter("ignore", DeprecationWarning)
-            ss = andes.load(andes.get_case(CASE), setup=False, no_output=True,
-                            default_config=True)
+        self.unit = unit
+        machine = isinstance(unit, Machine)
+        ss = _load(andes, MACHINE_CASE if machine else CONVERTER_CASE)
         ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=UNIT_BUS, Tf=0.02, Tw=0.02, fn=F_N))
-        if disturbance is not None:
-            ss.add("Alter", dict(model="PQ", dev=disturbance.load, src="Ppf", attr="v",
-                                 method="+", amount=disturbance.amount_mw / S_BASE,
-                                 t=disturbance.t))
+        if machine:
+            self._add_governor(ss, unit)
+        if event is not None:
+            event.add_to(ss)
+        # The slack machine's governor has a minimum of 0.3 pu; the slack gives up what
+        # the unit is dispatched above the stock case, which at P0 = 0.9 is below it.
+        # Its minimum at 0 keeps every dispatch's start consistent.
+        ss.TGOV1.set("VMIN", SLACK_TGOV, 0.0, attr="v")
+        # Before setup: ANDES derives its constant services (the converter's
+        # current-limit curves) from the parameters there.
+        if machine:
+            ss.GENROU.set("M", UNIT_GENROU, unit.M, attr="v")
+        else:
+            # The voltage-dependent current limits flat at the same value (the stock
+            # tables reach 10 pu).
+            reec = ss.REECA1.idx.v[0]
+            for name in ("Imax", "Iq1", "Iq2", "Iq3", "Iq4", "Ip1", "Ip2", "Ip3", "Ip4"):
+                ss.REECA1.set(name, reec, unit.i_max, attr="v")
         ss.setup()
-        # The stock case trips a line at 1 s and recloses it at 1.1 s: not this study.
-        ss.Toggle.u.v = [0] * ss.Toggle.n
+        # The stock converter case trips a line at 1 s and recloses it at 1.1 s.
+        for k, dev in enumerate(ss.Toggle.dev.v):
+            if dev == "Line_1":
+                ss.Toggle.u.v[k] = 0
         # Constant-power loads, so that a load step is a power step (ANDES's default
-        # converts PQ loads to constant impedance for the dynamics).
-        ss.PQ.config.p2p, ss.PQ.config.p2i, ss.PQ.config.p2z = 1.0, 0.0, 0.0
+        # converts PQ loads to constant impedance for the dynamics); constant current
+        # for a fault, since a constant power has no solution near zero voltage.
+        ss.PQ.config.p2p, ss.PQ.config.p2i, ss.PQ.config.p2z = (
+            (0.0, 1.0, 0.0) if event is not None and event.kind == "fault" else (1.0, 0.0, 0.0))
         ss.PV.set("p0", UNIT_PV, p0 * S_H / S_BASE, attr="v")
         ss.PV.set("pmax", UNIT_PV, max(2.0, ss.PV.get("pmax", UNIT_PV)), attr="v")
         if not ss.PFlow.run():
             raise RuntimeError("ANDES power flow did not converge")
         cfg = ss.TDS.config
         cfg.no_tqdm, cfg.save_every = 1, 0
+        # ANDES's angle-separation check also counts a tripped machine's angle.
+        cfg.criteria = 0
         # A step a hair longer than the chunk: every chunk is one ANDES step, clipped
         # to the chunk's end, with no rounding micro-step after it.
         cfg.tstep = 1.001 * dt
@@ -83,11 +169,36 @@ class Grid:
         ss.TDS.init()
         # Addresses of the dynamic-only variables exist from TDS.init on.
         self._f_addr = ss.BusFreq.f.a[list(ss.BusFreq.idx.v).index(UNIT_BUSFREQ)]
-        self._pe_addr = ss.REGCA1.Pe.a[0]
         self._omega_addr = np.array(ss.GENROU.omega.a)
         self.M = np.array(ss.GENROU.M.v, dtype=float)
-        self._gen = ss.REGCA1.idx.v[0]
-        self.p0 = self.unit_power_command()
+        if machine:
+            k = list(ss.GENROU.idx.v).index(UNIT_GENROU)
+            self._pe_addr = ss.GENROU.Pe.a[k]
+            self._unit_omega_addr = ss.GENROU.omega.a[k]
+            gov = ss.HYGOV if unit.governor == "hygov" else ss.TGOV1N
+            self._gov, self._gov_k = gov, list(gov.idx.v).index(UNIT_GOV)
+            self.p0 = float(ss.dae.y[self._pe_addr]) * S_BASE / S_H
+        else:
+            self._pe_addr = ss.REGCA1.Pe.a[0]
+            self._gen = ss.REGCA1.idx.v[0]
+            self.p0 = self.unit_power_command()
+
+    @staticmethod
+    def _add_governor(ss, unit: Machine):
+        """The bus-8 machine's governor: its stock TGOV1 off, the unit's on."""
+        ss.TGOV1.set("u", UNIT_TGOV, 0, attr="v")
+        # Out of service its states start at 0: a lower limit above 0 would make its
+        # initialisation inconsistent.
+        ss.TGOV1.set("VMIN", UNIT_TGOV, 0.0, attr="v")
+        if unit.governor == "hygov":
+            ss.add("HYGOV", dict(idx=UNIT_GOV, syn=UNIT_GENROU, **unit.hygov))
+        elif unit.governor == "paux":
+            # Droop gain 1e-6 (R = 1e6): the output is pref + paux through one short
+            # lag, the lead-lag a unit gain (T2 = T3), limits out of the way.
+            ss.add("TGOV1N", dict(idx=UNIT_GOV, syn=UNIT_GENROU, R=1e6, T1=T_PAUX,
+                                  T2=1.0, T3=1.0, VMAX=10.0, VMIN=-10.0, Dt=0.0))
+        else:
+            raise ValueError(f"unknown governor {unit.governor!r}")
 
     def step(self, t_next):
         """Advance to `t_next` (one chunk)."""
@@ -99,38 +210,56 @@ class Grid:
         self.t = t_next
 
     def set_unit_power(self, p):
-        """The unit's power command (pu of S_h); ANDES routes it to REECA1's Pref0."""
+        """The converter's power command (pu of S_h), into REECA1's Pref0."""
         self.ss.RenGen.set_pref(self.ss, self._gen, p * S_H / S_BASE)
 
     def unit_power_command(self):
         return float(self.ss.RenGen.get_pref(self.ss, self._gen)) * S_BASE / S_H
+
+    def set_mechanical_power(self, p):
+        """The bus-8 machine's mechanical power (pu of S_h) through its pass-through
+        governor: `paux0` is what it adds to the dispatch."""
+        self._gov.paux0.v[self._gov_k] = (p - self.p0) * S_H / S_BASE
 
     def unit_frequency(self):
         """Frequency measured at the unit's bus (pu), what the converter sees."""
         return float(self.ss.dae.y[self._f_addr])
 
     def unit_power(self):
-        """Active power the converter injects at bus 8 (pu of S_h)."""
+        """Active power the unit injects at bus 8 (pu of S_h)."""
         return float(self.ss.dae.y[self._pe_addr]) * S_BASE / S_H
 
-    def machine_speeds(self):
-        return np.array(self.ss.dae.x[self._omega_addr], dtype=float)
+    def machine_speed(self):
+        """The bus-8 machine's speed (pu)."""
+        return float(self.ss.dae.x[self._unit_omega_addr])
+
+    def _var(self, var):
+        v = self.ss.dae.x if var.v_code == "x" else self.ss.dae.y
+        return float(v[var.a[self._gov_k]])
+
+    def hygov_outputs(self) -> dict:
+        """The conventional unit's speed, mechanical power, gate, flow and head (pu),
+        named as VSHP's outputs."""
+        gov = self._gov
+        return {"omega": self.machine_speed(), "P_m": self._var(gov.pout) * S_BASE / S_H,
+                "g": self._var(gov.LAG_y), "q": self._var(gov.q_y), "h": self._var(gov.h)}
 
     def coi_frequency(self):
-        """Centre-of-inertia frequency (pu): the machine speeds weighted by M."""
-        return float(self.M @ self.machine_speeds() / self.M.sum())
+        """Centre-of-inertia frequency (pu): the speeds of the machines in service
+        weighted by their M (a tripped machine leaves the sum)."""
+        w = self.M * np.asarray(self.ss.GENROU.u.v, dtype=float)
+        return float(w @ np.asarray(self.ss.dae.x[self._omega_addr]) / w.sum())
 
     def sample(self):
-        """(f_coi, f_bus8, P_e at bus 8) now."""
+        """(f_coi, f_bus8, P_inj at bus 8) now."""
         return self.coi_frequency(), self.unit_frequency(), self.unit_power()
 
 
-def andes_alone(t_end=60.0, p0=0.6, disturbance: Disturbance | None = Disturbance(),
-                tstep=None):
-    """The same grid without any master: one uninterrupted ANDES run with its own
+def andes_alone(t_end=60.0, p0=0.6, event: Event | None = None, tstep=None):
+    """The converter grid without any master: one uninterrupted ANDES run with its own
     time step (default 1/30 s), the converter holding its power-flow set-point.
     Returns (t, f_coi) at every ANDES step."""
-    grid = Grid(p0, disturbance)
+    grid = Grid(Converter(), p0, event)
     ss = grid.ss
     ss.TDS.config.tstep = tstep or 1.0 / 30.0
     ss.TDS.config.save_every = 1
@@ -138,7 +267,6 @@ def andes_alone(t_end=60.0, p0=0.6, disturbance: Disturbance | None = Disturbanc
     ss.TDS.run(no_summary=True)
     if abs(ss.dae.t - t_end) > 1e-9:
         raise RuntimeError(f"ANDES stopped at t = {float(ss.dae.t)}")
-    ts = ss.dae.ts
-    t = np.asarray(ts.t, dtype=float)
-    w = np.asarray(ts.x, dtype=float)[:, grid._omega_addr]
+    t = np.asarray(ss.dae.ts.t, dtype=float)
+    w = np.asarray(ss.dae.ts.x, dtype=float)[:, grid._omega_addr]
     return t, w @ grid.M / grid.M.sum()

@@ -1,81 +1,140 @@
-"""The single-process co-simulation master: ANDES (vshp_grid.grid) and the unit's
-two FMUs (vshp_grid.unit), exchanging every `dt` = 20 ms (docs/grid-study.md).
+"""The single-process co-simulation master: ANDES (vshp_grid.grid) and the unit at
+bus 8, exchanging every `dt` = 20 ms (docs/grid-study.md). Three units, each rated
+100 MW and dispatched at `p0`:
 
-One communication step t_k -> t_k+1:
+- `vshp`: the variable speed unit, converter FMU + VSHP.fmu (vshp_grid.unit). One
+  communication step t_k -> t_k+1: the converter steps with f(t_k); its P_e(t_k+1)
+  goes into REECA1's Pref0 and ANDES steps; VSHP then steps drawing the power ANDES
+  reports injected, on its line from t_k to t_k+1.
+- `B0`: the conventional fixed-speed unit of ANDES's own library, GENROU + HYGOV
+  (vshp_grid.baseline's mapping of the plant).
+- `B1`: the same plant at fixed speed: VSHP.fmu with the external shaft and a
+  permanent droop, under the GENROU at bus 8. ANDES steps with the mechanical power
+  VSHP gave, extrapolated to the middle of the step; VSHP then steps on the line of
+  the machine's speed from t_k to t_k+1.
 
-1. the unit reads the frequency at bus 8 at t_k and steps (converter, then VSHP);
-2. the converter's P_e at t_k+1 goes into REECA1's Pref0, and ANDES steps. Its
-   trapezoidal rule then sees the command move from P_e(t_k) to P_e(t_k+1) over the
-   step, the same line along which VSHP draws P_g.
-
-A stall (VSHP's fmi2Discard) ends the whole run at the last time both sides reached;
-the result says so (`stalled`, `t_stop`, the FMU's message).
+A stall (VSHP's fmi2Discard) ends the unit, not the grid: from the last time both
+sides reached, the unit's power is zero (the unit trips) and the grid runs on.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .grid import F_N, Disturbance, Grid
+from . import baseline
+from .grid import F_N, Converter, Event, Grid, Machine
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Unit, UnitConfig
+from vshp_analysis.fmu import CoSimulation
 
 DT = 0.02
-T_END = 60.0
+T_END = 120.0
 P0 = 0.6
+T_A = 6.0
 TURBINE_MODELS = {1: "Euler", 2: "IEEE", 3: "Hygov", 4: "Linearised"}
+UNITS = ("vshp", "B0", "B1")
 
-# G1: the unit's frequency support against a 30 MW load step at bus 9.
-G1 = Disturbance(30.0, 2.0)
-# G2: a 100 MW power deficit at bus 9 (what losing 100 MW of generation does to the
-# frequency) met with a 1 % droop: the droop asks for more than P_max = 1.1, and the
-# quasi-steady frequency deviation keeps it there.
-G2 = Disturbance(100.0, 2.0)
-K_F_OVERLOAD = 100.0
-# Virtual inertia: the inertia constant the unit's rotor really has (T_a/2 = 10 s),
-# on a frequency filtered over 0.2 s: the bus frequency swings for ~0.1 s after the
-# step (the voltage angle jumps), and its derivative through the default 20 ms
-# filter first pushes the power the wrong way.
-H_V, T_F_INERTIA = 10.0, 0.2
-
-CASES = {
-    "none": (G1, {"K_f": 0.0, "H_v": 0.0}),
-    "droop": (G1, {"K_f": 20.0, "H_v": 0.0}),
-    "droop_inertia": (G1, {"K_f": 20.0, "H_v": H_V, "T_f": T_F_INERTIA}),
-    "overload_unguarded": (G2, {"K_f": K_F_OVERLOAD, "H_v": 0.0, "omega_trip": 0.0}),
-    "overload_guarded": (G2, {"K_f": K_F_OVERLOAD, "H_v": 0.0, "omega_trip": 0.8,
-                              "omega_guard": 0.9}),
+EVENTS = {
+    # A 40 MW unit (GENROU_2, H = 6.5 s) leaves: the largest single loss the system
+    # rides through above its protection limit with no support from the unit.
+    "trip": Event("trip", gen="GENROU_2"),
+    "load": Event("load", amount_mw=30.0),
+    "fault": Event("fault", bus=7, duration=0.15),
 }
+# The unit's speed guard and the protection limit the trip is sized against.
+OMEGA_GUARD = 0.9
+F_PROTECTION_HZ = 59.3
+
+# The converter's support, per case. Virtual inertia is the inertia constant the rotor
+# really has (H_v = T_a/2), on a frequency filtered over 0.2 s: the bus frequency
+# swings for ~0.1 s after an event (the voltage angle jumps), and its derivative
+# through the default 20 ms filter first pushes the power the wrong way.
+T_F_INERTIA = 0.2
+K_F_OVERLOAD = 100.0
+
+
+def converter_setup(support: str, T_a: float) -> tuple[dict, bool]:
+    """(converter parameters, P_avail connected) of a support case."""
+    if support == "none":
+        return {"K_f": 0.0, "H_v": 0.0}, True
+    if support == "droop":
+        return {"K_f": 20.0, "H_v": 0.0}, True
+    if support == "droop_inertia":
+        return {"K_f": 20.0, "H_v": T_a / 2, "T_f": T_F_INERTIA}, True
+    # A 1 % droop asks for more than the turbine has: within the declared capability
+    # (P_avail bounds the sustained part, the guard on) and beyond it (neither).
+    if support == "overload_capability":
+        return {"K_f": K_F_OVERLOAD, "H_v": 0.0}, True
+    if support == "overload_beyond":
+        return {"K_f": K_F_OVERLOAD, "H_v": 0.0, "omega_trip": 0.0}, False
+    raise ValueError(f"unknown support {support!r}")
+
+
+SUPPORTS = ("none", "droop", "droop_inertia")
+OVERLOADS = ("overload_capability", "overload_beyond")
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One run. `turbine_model` is VSHP's (vshp and B1); `support` the converter's
+    case (vshp only)."""
+
+    unit: str = "vshp"
+    turbine_model: int = 1
+    support: str = "droop"
+    event: str | None = "trip"
+    T_a: float = T_A
+    p0: float = P0
+    t_end: float = T_END
+    dt: float = DT
+    plant: tuple = ()          # further VSHP parameters, as (name, value) pairs
+
+    def key(self) -> str:
+        unit = (f"vshp-{TURBINE_MODELS[self.turbine_model].lower()}-{self.support}"
+                if self.unit == "vshp" else
+                f"B1-{TURBINE_MODELS[self.turbine_model].lower()}" if self.unit == "B1"
+                else "B0")
+        extra = "".join(f"-{k}{v:g}" for k, v in self.plant)
+        return (f"{unit}-{self.event or 'undisturbed'}-Ta{self.T_a:g}-P{self.p0:g}"
+                f"-dt{1e3 * self.dt:g}ms{extra}")
+
+    def event_obj(self) -> Event | None:
+        return None if self.event is None else EVENTS[self.event]
+
+
 GRID_COLUMNS = ["f_coi", "f_bus8", "P_inj"]
 COLUMNS = ["t", *GRID_COLUMNS, *CONVERTER_OUTPUTS, *PLANT_OUTPUTS]
 
 
 @dataclass
 class Result:
-    turbine_model: int
-    case: str
+    spec: Spec
     data: dict                 # column -> np.ndarray, one row per communication point
-    t_event: float | None
-    T_a: float                 # the unit's mechanical starting time (s)
     stalled: bool = False
     t_stop: float | None = None
     stop_message: str = ""
     timing: dict = field(default_factory=dict)
+
+    @property
+    def t_event(self):
+        ev = self.spec.event_obj()
+        return None if ev is None else ev.t
 
     def metrics(self) -> dict:
         return metrics(self)
 
 
 class Recorder:
-    """Rows of COLUMNS, one per communication point."""
+    """Rows of COLUMNS, one per communication point; a quantity the unit does not
+    have (or no longer has, after a stall) is NaN."""
 
     def __init__(self):
         self.rows = []
 
-    def add(self, t, grid_sample, unit_outputs):
-        self.rows.append([t, *grid_sample, *(unit_outputs[k] for k in
+    def add(self, t, grid_sample, unit_outputs: dict):
+        self.rows.append([t, *grid_sample, *(unit_outputs.get(k, np.nan) for k in
                                              CONVERTER_OUTPUTS + PLANT_OUTPUTS)])
 
     def columns(self) -> dict:
@@ -83,62 +142,154 @@ class Recorder:
         return {c: a[:, i] for i, c in enumerate(COLUMNS)}
 
 
-def case_setup(case: str, turbine_model: int, **overrides):
-    """(Disturbance, UnitConfig) of a named case."""
-    if case not in CASES:
-        raise ValueError(f"unknown case {case!r}; one of {list(CASES)}")
-    disturbance, converter = CASES[case]
-    cfg = UnitConfig(turbine_model=turbine_model, p0=P0, converter=dict(converter))
-    cfg.converter.update(overrides.pop("converter", {}))
-    for k, v in overrides.items():
-        setattr(cfg, k, v)
-    return disturbance, cfg
+# The governor's gains (docs/model.md §2) are tuned for the paper's T_a = 20 s. The
+# variable speed unit's governor holds its own rotor's speed, so its loop gain goes as
+# 1/T_a: the gains scale with T_a/20 to keep that tuning's stability margins
+# (unscaled, the loop is unstable at T_a = 6 s: capability.gain_scaling shows it).
+GAINS = {"k_p": 1.80, "k_i": 0.172, "k_d": 0.696}
+T_A_TUNED = 20.0
 
 
-def run(turbine_model: int, case: str, t_end=T_END, dt=DT, disturbance="case",
-        **overrides) -> Result:
-    """One run of the study. `disturbance`: "case" (the case's), None (undisturbed)
-    or a Disturbance."""
-    dist, cfg = case_setup(case, turbine_model, **overrides)
-    if disturbance != "case":
-        dist = disturbance
+def governor_gains(T_a: float) -> dict:
+    return {k: v * T_a / T_A_TUNED for k, v in GAINS.items()}
+
+
+def unit_config(spec: Spec) -> UnitConfig:
+    conv, capability = converter_setup(spec.support, spec.T_a)
+    plant = {"T_a": spec.T_a, **governor_gains(spec.T_a), **dict(spec.plant)}
+    return UnitConfig(turbine_model=spec.turbine_model, p0=spec.p0, converter=conv,
+                      plant=plant, capability=capability)
+
+
+def run(spec: Spec) -> Result:
     t0 = time.perf_counter()
-    grid = Grid(cfg.p0, dist, dt)
+    runner = {"vshp": _run_vshp, "B0": _run_b0, "B1": _run_b1}[spec.unit]
+    rec, stop, timing = runner(spec)
+    timing = dict(timing, total_s=time.perf_counter() - t0, steps=len(rec.rows) - 1)
+    return Result(spec, rec.columns(), stalled=stop is not None,
+                  t_stop=None if stop is None else stop.t_last,
+                  stop_message="" if stop is None else stop.message, timing=timing)
+
+
+def _grid_only(grid: Grid, rec: Recorder, k0: int, n: int, dt: float, outputs=dict):
+    for k in range(k0, n):
+        grid.step((k + 1) * dt)
+        rec.add((k + 1) * dt, grid.sample(), outputs())
+
+
+def _run_vshp(spec: Spec):
+    cfg = unit_config(spec)
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
+    grid = Grid(Converter(), spec.p0, spec.event_obj(), dt)
     rec = Recorder()
+    t_unit = t_grid = 0.0
     with Unit(cfg, f0=grid.unit_frequency()) as unit:
-        t_setup = time.perf_counter() - t0
-        if abs(grid.p0 - cfg.p0) > 1e-12:
-            raise RuntimeError(f"ANDES starts the converter at {grid.p0}, not {cfg.p0}")
+        if abs(grid.p0 - spec.p0) > 1e-12:
+            raise RuntimeError(f"ANDES starts the converter at {grid.p0}, not {spec.p0}")
         rec.add(0.0, grid.sample(), unit.outputs())
-        t_unit = t_grid = 0.0
-        n = round(t_end / dt)
-        for k in range(n):
+        k = 0
+        while k < n:
             t = k * dt
             a = time.perf_counter()
-            ok = unit.step(t, dt, grid.unit_frequency())
-            b = time.perf_counter()
-            t_unit += b - a
-            if not ok:
+            if not unit.step_converter(t, dt, grid.unit_frequency()):
                 break
             grid.set_unit_power(unit.power_command())
-            grid.step((k + 1) * dt)
-            t_grid += time.perf_counter() - b
-            rec.add((k + 1) * dt, grid.sample(), unit.outputs())
-        stop, T_a = unit.stop, unit.T_a
-    return make_result(turbine_model, case, rec, dist, stop, T_a,
-                       {"setup_s": t_setup, "grid_s": t_grid, "unit_s": t_unit,
-                        "total_s": time.perf_counter() - t0})
+            b = time.perf_counter()
+            grid.step(t + dt)
+            c = time.perf_counter()
+            ok = unit.step_plant(t, dt, grid.unit_power())
+            t_unit += time.perf_counter() - c + b - a
+            t_grid += c - b
+            k += 1
+            if not ok:
+                rec.add(t + dt, grid.sample(), {})
+                break
+            rec.add(t + dt, grid.sample(), unit.outputs())
+        stop = unit.stop
+    if stop is not None:
+        # The unit trips: its power is zero from here on, the grid runs to the end.
+        grid.set_unit_power(0.0)
+        _grid_only(grid, rec, k, n, dt)
+    return rec, stop, {"grid_s": t_grid, "unit_s": t_unit}
 
 
-def make_result(turbine_model, case, rec: Recorder, dist, stop, T_a, timing) -> Result:
-    steps = max(len(rec.rows) - 1, 1)
-    timing = dict(timing, steps=len(rec.rows) - 1)
-    for side in ("grid", "unit"):
-        if f"{side}_s" in timing:
-            timing[f"{side}_ms_per_step"] = 1e3 * timing[f"{side}_s"] / steps
-    return Result(turbine_model, case, rec.columns(), None if dist is None else dist.t, T_a,
-                  stalled=stop is not None, t_stop=stop.t_last if stop else None,
-                  stop_message=stop.message if stop else "", timing=timing)
+def _run_b0(spec: Spec):
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
+    grid = Grid(Machine(spec.T_a, "hygov", baseline.hygov_parameters(spec.p0)), spec.p0,
+                spec.event_obj(), dt)
+    rec = Recorder()
+    rec.add(0.0, grid.sample(), grid.hygov_outputs())
+    a = time.perf_counter()
+    _grid_only(grid, rec, 0, n, dt, grid.hygov_outputs)
+    return rec, None, {"grid_s": time.perf_counter() - a}
+
+
+def b1_plant(spec: Spec) -> dict:
+    """VSHP at fixed speed: external shaft, permanent droop, the D term off (a
+    derivative of the grid machine's speed needs a filter; without one the PID is the
+    PI + droop a conventional governor has). Its gains are the paper's: its loop closes
+    through the whole system's inertia, not its own rotor's."""
+    return {"turbine_model": spec.turbine_model, "shaft_model": 2,
+            "R_p": baseline.R_P_B1, "T_d": 0.0, **dict(spec.plant)}
+
+
+def _run_b1(spec: Spec):
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
+    grid = Grid(Machine(spec.T_a, "paux"), spec.p0, spec.event_obj(), dt)
+    rec = Recorder()
+    names = [k for k in PLANT_OUTPUTS]
+    t_unit = t_grid = 0.0
+    stop = None
+    with CoSimulation(UnitConfig().vshp_fmu, b1_plant(spec),
+                      {"P_g": spec.p0, "omega_shaft": grid.machine_speed()},
+                      tolerance=UnitConfig().tolerance, name="vshp_b1") as plant:
+        vr_w, vr_pm = plant.vr(["omega_shaft"]), plant.vr(["P_m"])
+
+        def outputs():
+            return dict(zip(names, map(float, plant.get(names))))
+
+        if abs(grid.p0 - spec.p0) > 1e-9 or abs(outputs()["P_m"] - spec.p0) > 1e-9:
+            raise RuntimeError(f"B1 does not start at its dispatch {spec.p0}")
+        rec.add(0.0, grid.sample(), outputs())
+        w0 = grid.machine_speed()
+        k = 0
+        while k < n:
+            t = k * dt
+            a = time.perf_counter()
+            p_m = plant.fmu.getReal(vr_pm)[0]
+            dp_m = plant.fmu.getRealOutputDerivatives(vr_pm, [1])[0]
+            grid.set_mechanical_power(p_m + 0.5 * dt * dp_m)
+            b = time.perf_counter()
+            grid.step(t + dt)
+            c = time.perf_counter()
+            w1 = grid.machine_speed()
+            plant.fmu.setReal(vr_w, [w0])
+            plant.fmu.setRealInputDerivatives(vr_w, [1], [(w1 - w0) / dt])
+            try:
+                plant.fmu.doStep(t, dt)
+            except Exception as e:  # a discard or error of the plant ends the unit
+                stop = _b1_stop(plant, e)
+                k += 1
+                break
+            w0 = w1
+            t_unit += time.perf_counter() - c + b - a
+            t_grid += c - b
+            k += 1
+            rec.add(t + dt, grid.sample(), outputs())
+    if stop is not None:
+        grid.set_mechanical_power(0.0)
+        rec.add(k * dt, grid.sample(), {})
+        _grid_only(grid, rec, k, n, dt)
+    return rec, stop, {"grid_s": t_grid, "unit_s": t_unit}
+
+
+def _b1_stop(plant, e):
+    from vshp_analysis.fmu import FMI2_LAST_SUCCESSFUL_TIME
+
+    from .unit import Stop
+
+    last = plant.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
+    return Stop("VSHP", float(last), plant.fmu.log_text() or str(e))
 
 
 def rocof(t, f, t_event, window=0.5):
@@ -157,24 +308,109 @@ def rocof(t, f, t_event, window=0.5):
 
 def end_slope(t, y, span=5.0):
     """Mean slope of `y` over the last `span` seconds (is the unit still slowing down?)."""
+    ok = np.isfinite(y)
+    t, y = t[ok], y[ok]
+    if len(t) < 2:
+        return 0.0
     k = int(np.searchsorted(t, t[-1] - span - 1e-9))
     return float((y[-1] - y[k]) / (t[-1] - t[k])) if t[-1] > t[k] else 0.0
 
 
+# A dip counts when the frequency has recovered by this much from the nadir before
+# falling again by this much (Hz): the second dip of an over-eager support.
+DIP_PROMINENCE_HZ = 0.005
+SETTLING_BAND_HZ = 0.010
+
+
+def second_dip(t, f_hz, k_nadir):
+    """The minimum after the first recovery from the nadir, when the frequency
+    recovered by DIP_PROMINENCE_HZ and then fell again by as much; else None."""
+    peak = f_hz[k_nadir]
+    k_peak = None
+    for k in range(k_nadir + 1, len(f_hz)):
+        if k_peak is None:
+            if f_hz[k] >= f_hz[k_nadir] + DIP_PROMINENCE_HZ:
+                k_peak, peak = k, f_hz[k]
+        elif f_hz[k] > peak:
+            peak = f_hz[k]
+        elif f_hz[k] <= peak - DIP_PROMINENCE_HZ:
+            j = k + int(np.argmin(f_hz[k:]))
+            return float(f_hz[j]), float(t[j])
+    return None
+
+
+def settling_time(t, f_hz, t_event, band=SETTLING_BAND_HZ):
+    """Time from the event after which f stays within `band` of its final value."""
+    if t_event is None:
+        return 0.0
+    out = np.abs(f_hz - f_hz[-1]) > band
+    if not out.any():
+        return 0.0
+    return float(max(t[np.nonzero(out)[0][-1]] - t_event, 0.0))
+
+
+def _at(t, y, t_at):
+    k = int(np.searchsorted(t, t_at - 1e-9))
+    return float(y[min(k, len(y) - 1)])
+
+
+def delivered_energy(t, p, t_event, span):
+    """∫(P - P before the event) dt over `span` s from the event (pu·s of S_h)."""
+    k0 = int(np.searchsorted(t, t_event - 1e-9))
+    k1 = int(np.searchsorted(t, t_event + span - 1e-9))
+    seg, ts = p[k0:k1 + 1] - p[k0], t[k0:k1 + 1]
+    return float(np.sum(0.5 * (seg[1:] + seg[:-1]) * np.diff(ts)))
+
+
+def _nan_or(x):
+    return None if x is None or not np.isfinite(x) else float(x)
+
+
 def metrics(r: Result) -> dict:
-    d = r.data
-    return {
-        "turbine_model": r.turbine_model,
-        "turbine": TURBINE_MODELS[r.turbine_model],
-        "case": r.case,
-        "nadir_hz": float(d["f_coi"].min() * F_N),
-        "t_nadir_s": float(d["t"][np.argmin(d["f_coi"])]),
-        "rocof_hz_s": rocof(d["t"], d["f_coi"] * F_N, r.t_event),
-        "f_end_hz": float(d["f_coi"][-1] * F_N),
-        "omega_min": float(d["omega"].min()),
-        "omega_end_slope": end_slope(d["t"], d["omega"]),
-        "P_g_max": float(d["P_g"].max()),
+    d, s = r.data, r.spec
+    t, f_hz = d["t"], d["f_coi"] * F_N
+    te = r.t_event
+    k_n = int(np.argmin(f_hz))
+    dip = second_dip(t, f_hz, k_n)
+    omega = d["omega"]
+    below = np.nonzero(omega < OMEGA_GUARD)[0]
+    row = {
+        "key": s.key(),
+        "unit": s.unit,
+        "turbine_model": s.turbine_model if s.unit != "B0" else None,
+        "turbine": TURBINE_MODELS[s.turbine_model] if s.unit != "B0" else "HYGOV",
+        "case": s.support if s.unit == "vshp" else s.unit,
+        "event": s.event,
+        "T_a": s.T_a,
+        "p0": s.p0,
+        "dt": s.dt,
+        "nadir_hz": float(f_hz[k_n]),
+        "t_nadir_s": float(t[k_n] - (te or 0.0)),
+        "rocof_hz_s": rocof(t, f_hz, te),
+        "f_30s_hz": _at(t, f_hz, (te or 0.0) + 30.0),
+        "f_end_hz": float(f_hz[-1]),
+        "settling_s": settling_time(t, f_hz, te),
+        "second_dip_hz": None if dip is None else dip[0],
+        "t_second_dip_s": None if dip is None else dip[1] - (te or 0.0),
+        "energy_10s_pu_s": delivered_energy(t, d["P_inj"], te or 0.0, 10.0),
+        "energy_30s_pu_s": delivered_energy(t, d["P_inj"], te or 0.0, 30.0),
+        "omega_min": _nan_or(np.nanmin(omega)),
+        "t_guard_s": None if len(below) == 0 else float(t[below[0]] - (te or 0.0)),
+        "omega_end_slope": end_slope(t, omega),
+        "P_g_max": _nan_or(np.nanmax(d["P_g"])) if s.unit == "vshp" else None,
+        "P_inj_max": float(d["P_inj"].max()),
+        "P_inj_min": float(d["P_inj"].min()),
         "stalled": bool(r.stalled),
         "t_stop_s": r.t_stop,
-        "t_end_s": float(d["t"][-1]),
+        "t_end_s": float(t[-1]),
     }
+    for q in ("h", "x_st"):
+        y = d[q]
+        ok = np.isfinite(y)
+        row[f"{q}_min"] = float(y[ok].min()) if ok.any() else None
+        row[f"{q}_max"] = float(y[ok].max()) if ok.any() else None
+    return row
+
+
+def with_dt(spec: Spec, dt: float) -> Spec:
+    return replace(spec, dt=dt)

@@ -1,16 +1,18 @@
 """The hydropower unit as the grid sees it: the converter FMU (Generator.fmu,
 docs/model.md §13) and the plant VSHP.fmu (internal shaft), both through FMPy's
-FMU2Slave, coupled inside one communication step:
+FMU2Slave. One communication step t_k -> t_k+1 has two halves, around the grid's
+step:
 
-1. the converter steps with the grid frequency at t_k held and the turbine speed at
-   t_k with its slope (VSHP's output derivative, fmi2SetRealInputDerivatives);
-2. VSHP steps with P_g on the line from the converter's P_g at t_k to its P_g at
-   t_k+1 (the slope as input derivative), so that the energy the plant's shaft gives
-   up is the energy the converter draws, to the accuracy of that line.
+1. `step_converter`: the converter steps with the grid frequency at t_k held, the
+   turbine speed at t_k with its slope (VSHP's output derivative,
+   fmi2SetRealInputDerivatives) and, when connected, VSHP's `P_avail` at t_k; its
+   `P_e` at t_k+1 is the power command the grid model is given for the step;
+2. `step_plant`: VSHP steps with `P_g` on the line from the power the grid model
+   reported injected at t_k to the one at t_k+1 (the slope as input derivative): the
+   shaft carries what the grid really took, current limit and all, not the command.
 
-The converter's P_e at t_k+1 is the unit's power command to the grid for the step.
 A step that VSHP (or the converter) refuses with fmi2Discard ends the unit's run:
-`stalled` is set, the last successful time kept, nothing is stepped again.
+`stop` is set, the last successful time kept, nothing is stepped again.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ CONVERTER_FMU = ROOT / "target" / "fmu" / "Generator.fmu"
 
 # What the master records from each FMU after every step.
 CONVERTER_OUTPUTS = ["P_g", "P_e", "P_star", "P_lim"]
-PLANT_OUTPUTS = ["omega", "P_m", "g", "q", "h"]
+PLANT_OUTPUTS = ["omega", "P_m", "g", "q", "h", "x_st", "P_avail"]
 
 
 @dataclass
@@ -47,6 +49,8 @@ class UnitConfig:
     omega_ref: float = 1.0
     converter: dict = field(default_factory=dict)   # K_f, H_v, omega_trip, ...
     plant: dict = field(default_factory=dict)       # further VSHP parameters
+    # VSHP's P_avail into the converter's capability-aware limit (docs/model.md §13).
+    capability: bool = True
     tolerance: float = 1e-8
     vshp_fmu: pathlib.Path = VSHP_FMU
     converter_fmu: pathlib.Path = CONVERTER_FMU
@@ -73,6 +77,7 @@ class Unit:
         self.T_a = float(self.plant.get(["T_a"])[0])
         self.t = 0.0
         self.stop: Stop | None = None
+        # The power VSHP draws: the injection at the last communication point.
         self.P_g = float(self.converter.get(["P_g"])[0])
         if abs(self.P_g - cfg.p0) > 1e-12:
             self.close()
@@ -112,24 +117,31 @@ class Unit:
                  for status, _, m in side.fmu.messages if status == FMI2_DISCARD]
         return " | ".join(found)
 
-    def step(self, t: float, dt: float, f_grid: float) -> bool:
-        """t -> t + dt with the grid frequency `f_grid` (pu) held. False (and `stop`
-        set) when an FMU discarded the step; the unit must not be stepped again."""
+    def step_converter(self, t: float, dt: float, f_grid: float) -> bool:
+        """The converter t -> t + dt with the grid frequency `f_grid` (pu) held. False
+        (and `stop` set) when it discarded the step."""
         if self.stop is not None:
             raise RuntimeError("the unit has stopped; it cannot be stepped")
         omega = self.plant.fmu.getReal(self._vr_omega)[0]
         d_omega = self.plant.fmu.getRealOutputDerivatives(self._vr_omega, [1])[0]
         conv = self.converter
-        conv.set({"f_grid": f_grid, "omega": omega})
+        inputs = {"f_grid": f_grid, "omega": omega}
+        if self.cfg.capability:
+            inputs["P_avail"] = float(self.plant.get(["P_avail"])[0])
+        conv.set(inputs)
         conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
-        if not self._do_step(conv, "converter", t, dt):
-            return False
-        p_g1 = float(conv.get(["P_g"])[0])
+        return self._do_step(conv, "converter", t, dt)
+
+    def step_plant(self, t: float, dt: float, p_inj: float) -> bool:
+        """VSHP t -> t + dt drawing the injected power on its line from the last value
+        to `p_inj` (pu, at t + dt). False (and `stop` set) at a discard."""
+        if self.stop is not None:
+            raise RuntimeError("the unit has stopped; it cannot be stepped")
         self.plant.fmu.setReal(self._vr_pg, [self.P_g])
-        self.plant.fmu.setRealInputDerivatives(self._vr_pg, [1], [(p_g1 - self.P_g) / dt])
+        self.plant.fmu.setRealInputDerivatives(self._vr_pg, [1], [(p_inj - self.P_g) / dt])
         if not self._do_step(self.plant, "VSHP", t, dt):
             return False
-        self.P_g = p_g1
+        self.P_g = p_inj
         self.t = t + dt
         return True
 

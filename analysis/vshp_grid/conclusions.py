@@ -1,0 +1,121 @@
+"""What the study may conclude, decided from its own numbers by stated criteria
+(docs/grid-study.md quotes these functions' results, never its own words):
+
+- a simple turbine model is enough for the grid only if, in every run within
+  capability, its nadir is within NADIR_TOL_HZ, its speed minimum within OMEGA_TOL
+  and its time to the speed guard within T_GUARD_TOL_S of the Euler model's;
+- the unit provides its virtual inertia H_v only if its effective inertia is at least
+  H_EFF_SHARE * H_v;
+- a support whose second dip is deeper than its first is named;
+- the comparison with the conventional units says, metric by metric, which unit is
+  better and by how much.
+"""
+
+from __future__ import annotations
+
+NADIR_TOL_HZ = 0.005
+OMEGA_TOL = 0.01
+T_GUARD_TOL_S = 1.0
+H_EFF_SHARE = 0.8
+EULER = 1
+
+
+def within_capability(row) -> bool:
+    return not row["stalled"] and row["case"] not in ("overload_beyond",)
+
+
+def _match(row, other):
+    return all(row[k] == other[k] for k in ("case", "event", "T_a", "p0", "dt"))
+
+
+def model_differences(rows) -> list[dict]:
+    """Each simpler model's run against the Euler run of the same case: the metric
+    differences (model minus Euler) and the criteria each fails."""
+    vshp = [r for r in rows if r["unit"] == "vshp"]
+    euler = [r for r in vshp if r["turbine_model"] == EULER]
+    out = []
+    for r in vshp:
+        if r["turbine_model"] == EULER:
+            continue
+        ref = next((e for e in euler if _match(r, e)), None)
+        if ref is None:
+            continue
+        d = {"key": r["key"], "turbine": r["turbine"], "case": r["case"],
+             "event": r["event"], "T_a": r["T_a"], "p0": r["p0"],
+             "within_capability": within_capability(r) and within_capability(ref)}
+        for k in ("nadir_hz", "rocof_hz_s", "f_30s_hz", "settling_s", "energy_10s_pu_s",
+                  "energy_30s_pu_s", "omega_min", "h_min", "h_max", "x_st_min", "x_st_max"):
+            a, b = r.get(k), ref.get(k)
+            d[k] = None if a is None or b is None else a - b
+        tg, tge = r["t_guard_s"], ref["t_guard_s"]
+        d["t_guard_s"] = (None if tg is None and tge is None else
+                          float("inf") if (tg is None) != (tge is None) else tg - tge)
+        fails = []
+        if abs(d["nadir_hz"]) > NADIR_TOL_HZ:
+            fails.append("nadir")
+        if d["omega_min"] is not None and abs(d["omega_min"]) > OMEGA_TOL:
+            fails.append("omega_min")
+        if d["t_guard_s"] is not None and abs(d["t_guard_s"]) > T_GUARD_TOL_S:
+            fails.append("t_guard")
+        d["fails"] = fails
+        out.append(d)
+    return out
+
+
+def simple_model_enough(rows) -> dict:
+    """Per simpler model: enough (no run within capability fails), and the failing runs."""
+    diffs = [d for d in model_differences(rows) if d["within_capability"]]
+    verdict = {}
+    for d in diffs:
+        v = verdict.setdefault(d["turbine"], {"runs": 0, "failing": []})
+        v["runs"] += 1
+        if d["fails"]:
+            v["failing"].append({"key": d["key"], "fails": d["fails"],
+                                 "nadir_hz": d["nadir_hz"], "omega_min": d["omega_min"],
+                                 "t_guard_s": d["t_guard_s"]})
+    for v in verdict.values():
+        v["enough"] = v["runs"] > 0 and not v["failing"]
+    return verdict
+
+
+def inertia_verdicts(rows) -> list[dict]:
+    """The runs with virtual inertia: H_eff against H_v."""
+    out = []
+    for r in rows:
+        if r["unit"] == "vshp" and r.get("H_v_s") and r.get("H_eff_s") is not None:
+            out.append({"key": r["key"], "turbine": r["turbine"], "T_a": r["T_a"],
+                        "p0": r["p0"], "H_v_s": r["H_v_s"], "H_eff_s": r["H_eff_s"],
+                        "provides_H_v": r["H_eff_s"] >= H_EFF_SHARE * r["H_v_s"]})
+    return out
+
+
+def deeper_second_dips(rows) -> list[dict]:
+    return [{"key": r["key"], "nadir_hz": r["nadir_hz"], "second_dip_hz": r["second_dip_hz"]}
+            for r in rows if r["second_dip_hz"] is not None
+            and r["second_dip_hz"] < r["nadir_hz"]]
+
+
+# Metric -> (direction that is better for the grid, unit, scale for the text).
+BETTER = {"nadir_hz": ("higher", "mHz", 1e3), "rocof_hz_s": ("smaller in size", "mHz/s", 1e3),
+          "f_30s_hz": ("higher", "mHz", 1e3), "settling_s": ("shorter", "s", 1.0),
+          "energy_10s_pu_s": ("larger", "pu·s", 1.0), "energy_30s_pu_s": ("larger", "pu·s", 1.0)}
+
+
+def _better(metric, a, b):
+    """+1 when a is better than b, -1 when worse, 0 when equal."""
+    if metric == "rocof_hz_s":
+        a, b = -abs(a), -abs(b)
+    elif metric == "settling_s":
+        a, b = -a, -b
+    return (a > b) - (a < b)
+
+
+def compare(unit_row, base_row) -> list[dict]:
+    """Metric by metric: is `unit_row` better than `base_row`, and by how much."""
+    out = []
+    for m, (direction, unit, scale) in BETTER.items():
+        a, b = unit_row[m], base_row[m]
+        out.append({"metric": m, "better_is": direction, "unit": unit, "value": a,
+                    "base": b, "difference": (a - b) * scale,
+                    "verdict": {1: "better", -1: "worse", 0: "equal"}[_better(m, a, b)]})
+    return out

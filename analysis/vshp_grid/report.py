@@ -23,6 +23,9 @@ UNIT_STYLE = {"B0": dict(color="k", ls="-", lw=1.6), "B1": dict(color="0.45", ls
 UNIT_LABEL = {"B0": "B0: GENROU + HYGOV", "B1": "B1: VSHP plant at fixed speed",
               "none": "VSHP, support off", "droop": "VSHP, droop",
               "droop_inertia": "VSHP, droop + inertia"}
+METRIC_NAME = {"nadir_hz": "nadir", "rocof_hz_s": "RoCoF", "f_30s_hz": "f at 30 s",
+               "settling_s": "settling time", "energy_10s_pu_s": "energy over 10 s",
+               "energy_30s_pu_s": "energy over 30 s"}
 SUPPORT_LABEL = {"none": "support off", "droop": "droop", "droop_inertia": "droop + inertia",
                  "overload_capability": "1 % droop within capability",
                  "overload_beyond": "1 % droop beyond capability"}
@@ -143,7 +146,8 @@ def inertia_figure(results, path):
     """The trip with droop + inertia at each T_a: a column per T_a, rows shared."""
     t_as = sorted({r.spec.T_a for r in results.values()
                    if r.spec.unit == "vshp" and r.spec.event == "trip"})
-    fig, axes = figure(2, len(t_as), sharex=True, sharey="row", figsize=(13, 6.5))
+    fig, axes = figure(2, len(t_as), sharex=True, sharey="row", figsize=(13, 6.5),
+                       squeeze=False)
     te = master.EVENTS["trip"].t
     for j, T_a in enumerate(t_as):
         for m in master.TURBINE_MODELS:
@@ -196,7 +200,8 @@ def overload_figure(results, path):
 
 def capability_figure(cap, path):
     t_as = sorted({r["T_a"] for r in cap["table"]})
-    fig, axes = figure(1, len(t_as), sharey=True, figsize=(12, 4.2))
+    fig, axes = figure(1, len(t_as), sharey=True, figsize=(12, 4.2), squeeze=False)
+    axes = axes[0]
     for j, T_a in enumerate(t_as):
         for m in master.TURBINE_MODELS:
             pts = sorted((r["p0"], r["dp_max"]) for r in cap["table"]
@@ -274,9 +279,16 @@ def _metrics_table(rows, label_of):
                  f"{f(r['rocof_hz_s'])} | {f(r['f_30s_hz'])} | {f(r['settling_s'], 1)} | "
                  f"{f(r['second_dip_hz'])} | {f(r['energy_10s_pu_s'], 2)} | "
                  f"{f(r['energy_30s_pu_s'], 2)} | {f(r['omega_min'], 4)} | "
-                 f"{f(r['t_guard_s'], 1)} | {f(r.get('H_eff_s'), 2)} | "
+                 f"{f(r['t_guard_s'], 1)} | {_h_eff_cell(r)} | "
                  f"{'yes' if r['stalled'] else 'no'} |\n")
     return head + body
+
+
+def _h_eff_cell(r):
+    h, bound = r.get("H_eff_s"), r.get("H_eff_bound")
+    if h is None:
+        return "–"
+    return {"below": f"≤ {h:.2f}", "above": f"≥ {h:.1f}"}.get(bound, f"{h:.2f}")
 
 
 def _unit_label(r):
@@ -301,15 +313,13 @@ def _comparison_text(rows):
             cmp = conclusions.compare(v, base)
             better = [c for c in cmp if c["verdict"] == "better"]
             worse = [c for c in cmp if c["verdict"] == "worse"]
-            parts = [f"{c['metric'].replace('_hz', '').replace('_pu_s', '').replace('_s', '')}"
-                     f" {c['difference']:+.1f} {c['unit']}" if c["unit"] != "pu·s" else
-                     f"{c['metric'].replace('_pu_s', '')} {c['difference']:+.2f} pu·s"
-                     for c in cmp]
+            parts = [f"{METRIC_NAME[c['metric']]} {c['difference']:+.{2 if c['unit'] == 'pu·s' else 1}f}"
+                     f" {c['unit']}" for c in cmp]
             text += (f"- VSHP ({SUPPORT_LABEL[sup]}) against {name}: better in "
                      f"{len(better)} of {len(cmp)} metrics"
-                     f"{' (' + ', '.join(c['metric'] for c in better) + ')' if better else ''}"
+                     f"{' (' + ', '.join(METRIC_NAME[c['metric']] for c in better) + ')' if better else ''}"
                      f", worse in {len(worse)}"
-                     f"{' (' + ', '.join(c['metric'] for c in worse) + ')' if worse else ''}; "
+                     f"{' (' + ', '.join(METRIC_NAME[c['metric']] for c in worse) + ')' if worse else ''}; "
                      f"VSHP minus {name}: {'; '.join(parts)}.\n")
     return text
 
@@ -436,8 +446,8 @@ def write_doc(path, rows, c, cap, fig_dir):
             t += f"![{ev}: units compared]({rel}/units_{ev}.png)\n\n"
 
     # -- Sweeps ---------------------------------------------------------------------
-    sweep = [r for r in rows if r["event"] == "trip" and (r["T_a"] != master.T_A
-                                                          or r["p0"] != master.P0)]
+    sweep = [r for r in rows if r["event"] == "trip" and r["case"] not in master.OVERLOADS
+             and (r["T_a"] != master.T_A or r["p0"] != master.P0)]
     if sweep:
         t += "## One factor at a time (trip)\n\n"
         t += _metrics_table(sorted(sweep, key=lambda r: (r["unit"], r["T_a"], r["p0"],
@@ -463,7 +473,7 @@ def write_doc(path, rows, c, cap, fig_dir):
         t += f"![Overload]({rel}/overload.png)\n\n"
 
     # -- Capability ----------------------------------------------------------------
-    if cap:
+    if cap.get("table"):
         t += "## What the unit can give\n\n"
         t += (f"From VSHP.fmu alone: the largest step of the power drawn from the shaft that "
               f"the unit holds for {cap['hold_s']:g} s with its speed above "
@@ -611,7 +621,7 @@ def write_all(results, rows, c, cap, doc, fig_dir):
     inertia_figure(results, fig_dir / "models_T_a.png")
     overload_figure(results, fig_dir / "overload.png")
     sweep_figure(rows, fig_dir / "sweeps.png")
-    if cap:
+    if cap.get("table"):
         capability_figure(cap, fig_dir / "capability.png")
         envelope_figure(cap, fig_dir / "envelope.png")
     pathlib.Path(doc).write_text(write_doc(doc, rows, c, cap, fig_dir))

@@ -5,7 +5,8 @@ step:
 
 1. `step_converter`: the converter steps with the grid frequency at t_k held, the
    turbine speed at t_k with its slope (VSHP's output derivative,
-   fmi2SetRealInputDerivatives) and, when connected, VSHP's `P_avail` at t_k; its
+   fmi2SetRealInputDerivatives) and, when connected, VSHP's `P_avail` and `P_m` at
+   t_k (the capability bound and the speed guard's floor); its
    `P_e` at t_k+1 is the power command the grid model is given for the step;
 2. `step_plant`: VSHP steps with `P_g` on the line from the power the grid model
    reported injected at t_k to the one at t_k+1 (the slope as input derivative): the
@@ -49,7 +50,9 @@ class UnitConfig:
     omega_ref: float = 1.0
     converter: dict = field(default_factory=dict)   # K_f, H_v, omega_trip, ...
     plant: dict = field(default_factory=dict)       # further VSHP parameters
-    # VSHP's P_avail into the converter's capability-aware limit (docs/model.md §13).
+    # VSHP's P_avail into the converter's capability-aware limit, and its P_m into the
+    # speed guard's floor (docs/model.md §13): the guard then brings the power down to
+    # what the turbine gives, not to zero.
     capability: bool = True
     tolerance: float = 1e-8
     vshp_fmu: pathlib.Path = VSHP_FMU
@@ -127,7 +130,8 @@ class Unit:
         conv = self.converter
         inputs = {"f_grid": f_grid, "omega": omega}
         if self.cfg.capability:
-            inputs["P_avail"] = float(self.plant.get(["P_avail"])[0])
+            p_avail, p_m = self.plant.get(["P_avail", "P_m"])
+            inputs.update(P_avail=float(p_avail), P_turbine=float(p_m))
         conv.set(inputs)
         conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
         return self._do_step(conv, "converter", t, dt)

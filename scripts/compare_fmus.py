@@ -1,6 +1,6 @@
 """Bit-for-bit comparison of two builds of VSHP.fmu at their common interface:
-every turbine and penstock model, a P_g step and an omega_ref step, every
-common output at every communication point, the default values of every
+every turbine and penstock model, a P_g step and an omega_ref step with the
+internal shaft and an omega_shaft step with the external one, every common output at every communication point, the default values of every
 other variable. Prints the largest difference; exits 1 if any is not 0.
 
     .venv/bin/python scripts/compare_fmus.py OLD.fmu NEW.fmu
@@ -23,7 +23,9 @@ def run(path, unzipdir, md, names, turbine, penstock, event):
     s.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
-    s.setInteger([vr["turbine_model"], vr["penstock_model"]], [turbine, penstock])
+    shaft = 2 if event[0] == "omega_shaft" else 1
+    s.setInteger([vr["turbine_model"], vr["penstock_model"], vr["shaft_model"]],
+                 [turbine, penstock, shaft])
     s.exitInitializationMode()
     vrs = [vr[n] for n in names]
     rows = [s.getReal(vrs)]
@@ -51,7 +53,7 @@ def main():
     worst = 0.0
     for turbine in (1, 2, 3, 4):
         for penstock in (1, 2, 3):
-            for event in (("P_g", 0.9), ("omega_ref", 0.95)):
+            for event in (("P_g", 0.9), ("omega_ref", 0.95), ("omega_shaft", 0.99)):
                 y = [run(p, d, md, names, turbine, penstock, event)
                      for p, d, md in zip((a.old, a.new), dirs, mds)]
                 diff = np.abs(y[0] - y[1]).max()

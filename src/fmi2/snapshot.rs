@@ -10,9 +10,10 @@ use super::state_machine::State;
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
 /// Raised whenever the form of the bytes changes (2: the model bytes may
 /// carry more of the model's state; 3: the parameters opening_qs and
-/// rk4_step, and a wave history read by another interpolation), so an
-/// older state is refused, not misread.
-const VERSION: u32 = 3;
+/// rk4_step, and a wave history read by another interpolation; 4: the
+/// parameter R_p and the droop's load reference g_0), so an older state is
+/// refused, not misread.
+const VERSION: u32 = 4;
 
 pub(super) fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
     let mut out = Vec::new();

@@ -11,7 +11,7 @@ use crate::numerics::dual::Real;
 use crate::plant::governor::{GovernorParams, Windup};
 use crate::plant::simulator::{DynamicState, OUTPUT_RATE_STEP};
 use crate::plant::system::NX_MAX;
-use crate::plant::system::{uses_waterway, FLOW, PD, X_D, X_I};
+use crate::plant::system::{uses_waterway, FLOW, OMEGA, PD, X_D, X_I};
 use crate::plant::{
     Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice,
     SpeedReference, Structure, TurbineModel,
@@ -94,9 +94,10 @@ fn is_state_or_derivative(v: Var) -> bool {
     (Var::x_i as usize..=Var::der_x_pd_18 as usize).contains(&(v as usize))
 }
 
-/// Outputs of the speed reference, outside the plant's `Outputs`.
-fn is_reference_output(v: Var) -> bool {
-    matches!(v, Var::omega_best | Var::omega_set)
+/// Outputs outside the plant's `Outputs`: the speed reference's, and the
+/// available power (searched over steady states, not read off the state).
+fn is_extra_output(v: Var) -> bool {
+    matches!(v, Var::omega_best | Var::omega_set | Var::P_avail)
 }
 
 /// The value of output `v` in `o`.
@@ -185,6 +186,7 @@ impl Values {
             g_min: self.v(Var::g_min),
             g_max: self.v(Var::g_max),
             T_d: self.v(Var::T_d),
+            R_p: self.v(Var::R_p),
         }
     }
 
@@ -316,28 +318,40 @@ impl Hydro {
         })
     }
 
-    /// omega_best or omega_set (`v`): its value, its directional derivative
-    /// along the input changes `d_pg`, `d_omega_ref`, and its time derivative.
-    fn reference_output(
-        &mut self,
-        v: Var,
-        d_pg: f64,
-        d_omega_ref: f64,
-    ) -> Result<[f64; 3], String> {
+    /// omega_best, omega_set or P_avail (`v`): its value, its directional
+    /// derivative along the state change `dx` and input change `du`, and its
+    /// time derivative.
+    fn extra_output(&mut self, v: Var, dx: &[f64; NX_MAX], du: Inputs) -> Result<[f64; 3], String> {
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
-        Ok(if v == Var::omega_best {
-            let w = sim.omega_best();
-            let slope = if d_pg != 0.0 || sim.ode.input_rates.P_g != 0.0 {
-                sim.omega_best_slope()
-            } else {
-                0.0
-            };
-            [w, slope * d_pg, slope * sim.ode.input_rates.P_g]
-        } else {
-            let (w, rate) = sim.omega_set();
-            let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;
-            [w, if own { 0.0 } else { d_omega_ref }, rate]
+        Ok(match v {
+            Var::omega_best => {
+                let w = sim.omega_best();
+                let slope = if du.P_g != 0.0 || sim.ode.input_rates.P_g != 0.0 {
+                    sim.omega_best_slope()
+                } else {
+                    0.0
+                };
+                [w, slope * du.P_g, slope * sim.ode.input_rates.P_g]
+            }
+            Var::P_avail => {
+                // P_avail moves with the speed only (the head is a parameter).
+                let (d_omega, rate) = match sim.ode.s.shaft {
+                    ShaftModel::Internal => (dx[OMEGA], sim.derivatives()[OMEGA]),
+                    ShaftModel::External => (du.omega_shaft, sim.ode.input_rates.omega_shaft),
+                };
+                let slope = if d_omega != 0.0 || rate != 0.0 {
+                    sim.P_avail_slope()
+                } else {
+                    0.0
+                };
+                [sim.P_avail(), slope * d_omega, slope * rate]
+            }
+            _ => {
+                let (w, rate) = sim.omega_set();
+                let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;
+                [w, if own { 0.0 } else { du.omega_ref }, rate]
+            }
         })
     }
 
@@ -392,7 +406,7 @@ impl FmuModel for Hydro {
             Var::Z_0 => p.Z_0(),
             Var::P_R => p.P_R(),
             Var::eta_R => p.eta_R(),
-            v if is_reference_output(v) => self.reference_output(v, 0.0, 0.0)?[0],
+            v if is_extra_output(v) => self.extra_output(v, &[0.0; NX_MAX], Inputs::ZERO)?[0],
             v if is_output(v) => output_of(&self.outputs()?, v),
             Var::P_g | Var::omega_ref | Var::omega_shaft => {
                 let i = INPUTS.iter().position(|&u| u == v).expect("an input");
@@ -440,8 +454,8 @@ impl FmuModel for Hydro {
     /// linear in them, second-order accurate (~1e-12 relative) otherwise.
     fn get_output_derivative(&mut self, vr: u32) -> Result<f64, String> {
         let v = var(vr);
-        if is_reference_output(v) {
-            return Ok(self.reference_output(v, 0.0, 0.0)?[2]);
+        if is_extra_output(v) {
+            return Ok(self.extra_output(v, &[0.0; NX_MAX], Inputs::ZERO)?[2]);
         }
         self.outputs()?;
         let sim = self.sim.as_ref().expect("outputs() built it");
@@ -678,11 +692,10 @@ impl FmuModel for Hydro {
         };
         let (a, f) = sim.tangent(&dx, du);
         let o = Outputs::new(&sim.ode.p, &a);
-        let (d_pg, d_omega_ref) = (du.P_g, du.omega_ref);
         for (&vr, o_i) in unknowns.iter().zip(out.iter_mut()) {
             let v = var(vr);
-            *o_i = if is_reference_output(v) {
-                self.reference_output(v, d_pg, d_omega_ref)?[1]
+            *o_i = if is_extra_output(v) {
+                self.extra_output(v, &dx, du)?[1]
             } else if is_derivative(v) {
                 f[v as usize - Var::der_omega as usize].du
             } else if is_output(v) {
@@ -726,6 +739,7 @@ impl FmuModel for Hydro {
                 w.u64(d.windup.code());
                 w.f64(d.switches_at.0);
                 w.u64(u64::from(d.switches_at.1));
+                w.f64(d.g_0);
                 w.f64(d.omega_set);
             }
         }
@@ -789,12 +803,14 @@ impl FmuModel for Hydro {
                 pending_breaks,
                 windup,
                 switches_at: (at, count),
+                g_0: r.f64()?,
                 omega_set: r.f64()?,
             };
             let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
             let times_ordered = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
             let wave_times: Vec<f64> = d.waves.iter().map(|s| s.0).collect();
             if !(d.t.is_finite()
+                && d.g_0.is_finite()
                 && d.omega_set.is_finite()
                 && finite(&d.x)
                 && d.waves.iter().all(|(t, w)| t.is_finite() && finite(w))
@@ -849,9 +865,7 @@ impl FmuModel for Hydro {
             let outputs_finite = VARIABLES
                 .iter()
                 .zip(variables::VARS)
-                .filter(|(d, v)| {
-                    d.causality == vardef::Causality::Output && !is_reference_output(**v)
-                })
+                .filter(|(d, v)| d.causality == vardef::Causality::Output && !is_extra_output(**v))
                 .all(|(_, &v)| output_of(&o, v).is_finite());
             if !outputs_finite || sim.derivatives().iter().any(|x| !x.is_finite()) {
                 return Err(

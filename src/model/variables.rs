@@ -331,4 +331,7 @@ variables! {
     // Closed guide vanes (docs/model.md §4.5, D9); last, so that no value reference moves.
     opening_qs => fixed(1e-3, 1e-6, 0.1, "1", "Opening below which the turbine flow's time constant is bounded (docs/model.md D9); raised to rk4_step/T with RK4");
     rk4_step => fixed(0.005, 1e-6, 1.0, "s", "Fixed internal step of the RK4 solver (solver = 2, which does not read max_step)");
+    // Permanent droop and available power (docs/model.md §6, §7.2); last, so that no value reference moves.
+    R_p => fixed(0.0, 0.0, 0.2, "1", "Permanent droop of the governor (pu speed per pu opening): e = omega_ref - omega - R_p*(g_ref - g_0), g_0 the initial equilibrium's opening; 0 = none");
+    P_avail => output("1", "Largest steady mechanical power at the present speed and reservoir head with g <= g_max (pu of P_R)");
 }

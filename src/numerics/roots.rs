@@ -1,4 +1,5 @@
-//! Bracketing root finder, e.g. for locating events inside a dense-output step.
+//! Bracketing root finders, e.g. for locating events inside a dense-output
+//! step, and a bracketing maximiser.
 
 /// The point in [lo, hi] where `p` turns from false (at `lo`) to true (at
 /// `hi`), by bisection to `xtol`: the returned end is one where `p` holds,
@@ -112,6 +113,43 @@ pub fn brent<F: FnMut(f64) -> f64>(
         }
     }
     None
+}
+
+/// The maximum of `f` over [lo, hi]: the best of `scan` + 1 samples, refined
+/// by golden section between its neighbours to a bracket of width `xtol`. `f` may be -inf where it is not
+/// defined; ties between two such points keep the bracket around the best
+/// point known. None if `f` is -inf at every sample.
+pub fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64, scan: usize, xtol: f64) -> Option<f64> {
+    let at = |k: usize| lo + (hi - lo) * k as f64 / scan as f64;
+    let (k, f_k) = (0..=scan)
+        .map(|k| (k, f(at(k))))
+        .fold((0, f64::NEG_INFINITY), |b, c| if c.1 > b.1 { c } else { b });
+    if f_k == f64::NEG_INFINITY {
+        return None;
+    }
+    let (mut x_best, mut f_best) = (at(k), f_k);
+    let (mut a, mut b) = (at(k.saturating_sub(1)), at((k + 1).min(scan)));
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > xtol {
+        for (x, fx) in [(c, fc), (d, fd)] {
+            if fx > f_best {
+                (x_best, f_best) = (x, fx);
+            }
+        }
+        let keep_left = if fc == fd { x_best < d } else { fc > fd };
+        if keep_left {
+            (b, d, fd) = (d, c, fc);
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+    }
+    Some(0.5 * (a + b))
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@
 use super::equilibrium::steady_point;
 use super::system::PlantOde;
 use super::TurbineModel;
-use crate::numerics::roots::brent;
+use crate::numerics::roots::{brent, maximise};
 
 /// Speeds sampled to bracket the maximum before the golden-section search.
 const SCAN: usize = 40;
@@ -34,51 +34,14 @@ pub fn steady_efficiency(ode: &PlantOde, P: f64, omega: f64) -> Option<f64> {
     Some(steady_point(ode, g, omega).eta_h)
 }
 
-/// The maximum of `f` over [lo, hi]: the best of SCAN + 1 samples, refined by
-/// golden section between its neighbours. `f` may be -inf where it is not
-/// defined; ties between two such points keep the bracket around the best
-/// point known. None if `f` is -inf at every sample.
-fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> Option<f64> {
-    let at = |k: usize| lo + (hi - lo) * k as f64 / SCAN as f64;
-    let (k, f_k) = (0..=SCAN)
-        .map(|k| (k, f(at(k))))
-        .fold((0, f64::NEG_INFINITY), |b, c| if c.1 > b.1 { c } else { b });
-    if f_k == f64::NEG_INFINITY {
-        return None;
-    }
-    let (mut x_best, mut f_best) = (at(k), f_k);
-    let (mut a, mut b) = (at(k.saturating_sub(1)), at((k + 1).min(SCAN)));
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    while b - a > SPEED_TOL {
-        for (x, fx) in [(c, fc), (d, fd)] {
-            if fx > f_best {
-                (x_best, f_best) = (x, fx);
-            }
-        }
-        let keep_left = if fc == fd { x_best < d } else { fc > fd };
-        if keep_left {
-            (b, d, fd) = (d, c, fc);
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-    }
-    Some(0.5 * (a + b))
-}
-
 /// The Euler turbine's speed of best efficiency at `P`. Where no speed of the
 /// range reaches `P`, the speed of the largest steady power (at g_max).
 pub fn search(ode: &PlantOde, P: f64) -> f64 {
     let (lo, hi) = (ode.p.omega_best_min, ode.p.omega_best_max);
     let eta = |w: f64| steady_efficiency(ode, P, w).unwrap_or(f64::NEG_INFINITY);
-    maximise(eta, lo, hi).unwrap_or_else(|| {
+    maximise(eta, lo, hi, SCAN, SPEED_TOL).unwrap_or_else(|| {
         let g_max = ode.p.governor.g_max;
-        maximise(|w| steady_point(ode, g_max, w).P_m, lo, hi).unwrap_or(lo)
+        maximise(|w| steady_point(ode, g_max, w).P_m, lo, hi, SCAN, SPEED_TOL).unwrap_or(lo)
     })
 }
 

@@ -8,11 +8,15 @@ use super::system::{
 use super::turbine::{ieee, ieee_power};
 use super::waterway::steady_level;
 use super::{ShaftModel, TurbineModel};
-use crate::numerics::roots::brent;
+use crate::numerics::roots::{brent, maximise};
 
-/// Samples of the opening range used to bracket the root and find the
-/// largest reachable power.
+/// Samples of the opening range used to bracket the root and the largest
+/// reachable power.
 const SCAN: usize = 200;
+
+/// Width in g of the final bracket of the search for the largest power: its
+/// error in power is at most the slope times this, far below 1e-6.
+const G_TOL: f64 = 1e-10;
 
 /// Steady mechanical power and flow at opening g and speed omega.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,6 +87,31 @@ pub fn operating_speed(ode: &PlantOde) -> f64 {
     }
 }
 
+/// The largest steady power at speed `omega` with g in [g_min, g_max], and
+/// the opening that gives it: (g, P_m). The power curve may peak inside the
+/// range (friction losses grow with the flow) or on a limit.
+pub fn largest_power(ode: &PlantOde, omega: f64) -> (f64, f64) {
+    let gp = &ode.p.governor;
+    let (lo, hi) = (gp.g_min, gp.g_max);
+    let power = |g: f64| {
+        let P = steady_point(ode, g, omega).P_m;
+        if P.is_finite() {
+            P
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let found = maximise(power, lo, hi, SCAN, G_TOL).unwrap_or(hi);
+    // A maximum on a limit is the limit itself, not a point within G_TOL of it.
+    [found, lo, hi]
+        .map(|g| (g, power(g)))
+        .into_iter()
+        .fold(
+            (hi, f64::NEG_INFINITY),
+            |b, c| if c.1 > b.1 { c } else { b },
+        )
+}
+
 /// Finds g0 with P_m(g0) = P_g at the operating speed; the smallest such
 /// opening if the power curve is not monotone.
 pub fn opening(ode: &PlantOde) -> Result<f64, String> {
@@ -92,7 +121,6 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
     let (lo, hi) = (gp.g_min, gp.g_max);
     let residual = |g: f64| steady_point(ode, g, omega).P_m - P_g;
     let at = |i: usize| lo + (hi - lo) * i as f64 / SCAN as f64;
-    let (mut best_g, mut best_P) = (lo, f64::NEG_INFINITY);
     let mut prev = (lo, residual(lo));
     if prev.1 == 0.0 {
         return Ok(lo);
@@ -100,9 +128,6 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
     for i in 0..=SCAN {
         let g = at(i);
         let r = residual(g);
-        if r + P_g > best_P {
-            (best_g, best_P) = (g, r + P_g);
-        }
         if i > 0 && prev.1 < 0.0 && r >= 0.0 {
             return brent(residual, prev.0, g, 0.0, 200)
                 .ok_or_else(|| format!("no converged equilibrium between g = {} and {g}", prev.0));
@@ -116,6 +141,7 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
              P_m = {P_min} at g = g_min = {lo}"
         ))
     } else {
+        let (best_g, best_P) = largest_power(ode, omega);
         Err(format!(
             "P_g = {P_g} cannot be reached at omega = {omega}: the largest steady power \
              there is P_m = {best_P} (at g = {best_g}, g_max = {hi})"

@@ -1,4 +1,4 @@
-//! PID governor without permanent droop (docs/model.md §6).
+//! PID governor with optional permanent droop (docs/model.md §6).
 #![allow(non_snake_case)]
 
 use super::InvalidParameter;
@@ -15,6 +15,8 @@ pub struct GovernorParams {
     pub g_max: f64,
     /// Derivative filter time constant; 0 = exact derivative.
     pub T_d: f64,
+    /// Permanent droop (pu speed per pu opening); 0 = none (the paper's governor).
+    pub R_p: f64,
 }
 
 impl Default for GovernorParams {
@@ -28,6 +30,7 @@ impl Default for GovernorParams {
             g_min: 0.0,
             g_max: 1.0,
             T_d: 0.0,
+            R_p: 0.0,
         }
     }
 }
@@ -52,6 +55,12 @@ impl GovernorParams {
                 self.T_d
             )));
         }
+        if !(0.0..=R_P_MAX).contains(&self.R_p) {
+            return Err(InvalidParameter(format!(
+                "R_p = {} is invalid: valid range [0, {R_P_MAX}]",
+                self.R_p
+            )));
+        }
         if self.k_p < 0.0 || self.k_i < 0.0 || self.k_d < 0.0 || self.T_d < 0.0 {
             return Err(InvalidParameter(format!(
                 "governor gains k_p = {}, k_i = {}, k_d = {} and T_d = {} must be non-negative: valid range [0, inf)",
@@ -68,9 +77,15 @@ impl GovernorParams {
 /// a run would crawl (1e-6 s: a million steps per second) instead of failing.
 pub const T_D_MIN: f64 = 1e-4;
 
+/// Largest permanent droop: 20 % speed from no load to full opening is
+/// beyond any grid code's range.
+pub const R_P_MAX: f64 = 0.2;
+
 /// What the governor computes at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GovernorOut<R = f64> {
+    /// Speed error, droop included.
+    pub e: R,
     /// Unsaturated PID output.
     pub u: R,
     pub g_ref: R,
@@ -220,9 +235,17 @@ pub fn sliding_integrator(p: &GovernorParams, m: Windup, v: f64) -> Option<f64> 
     p.sliding_limit(m).map(|l| l - v)
 }
 
-/// e = omega_ref - omega; u = k_p*e + x_i - k_d*w'; g_ref = clamp(u) (the
-/// limit itself while sliding); the integrator runs only in
-/// `Windup::Integrating`, and the servo is rate limited.
+/// e = omega_ref - omega - R_p*(g_ref - g_0); u = k_p*e + x_i - k_d*w';
+/// g_ref = clamp(u) (the limit itself while sliding); the integrator runs
+/// only in `Windup::Integrating`, and the servo is rate limited.
+///
+/// The droop makes e depend on g_ref and so on u: with u_0 the PID sum
+/// without droop, u = u_0 - k_p*R_p*(g_ref - g_0), solved exactly. While
+/// unclamped g_ref = u = u_0 - (u_0 - g_0)*k_p*R_p/(1 + k_p*R_p); since u +
+/// k_p*R_p*clamp(u) increases with u, the solution is clamped exactly when
+/// that value is, so g_ref = clamp(it) and e, u follow from g_ref in every
+/// case. With R_p = 0 every step is the droop-free one, bit for bit.
+#[allow(clippy::too_many_arguments)]
 pub fn governor<R: Real>(
     p: &GovernorParams,
     mode: Windup,
@@ -231,17 +254,24 @@ pub fn governor<R: Real>(
     w_dot: R,
     x_i: R,
     g: R,
+    g_0: f64,
 ) -> GovernorOut<R> {
-    let e = omega_ref - omega;
-    let u = e * p.k_p + x_i - w_dot * p.k_d;
-    let (g_ref, dx_i_dt) = match mode {
-        Windup::Integrating => (u.clamp(p.g_min, p.g_max), e * p.k_i),
-        Windup::HeldLow | Windup::HeldHigh => (u.clamp(p.g_min, p.g_max), R::cst(0.0)),
-        Windup::SlidingLow => (R::cst(p.g_min), R::cst(0.0)),
-        Windup::SlidingHigh => (R::cst(p.g_max), R::cst(0.0)),
+    let droop = p.k_p * p.R_p;
+    let u_0 = (omega_ref - omega) * p.k_p + x_i - w_dot * p.k_d;
+    let g_ref = match p.sliding_limit(mode) {
+        Some(limit) => R::cst(limit),
+        None => (u_0 - (u_0 - g_0) * (droop / (1.0 + droop))).clamp(p.g_min, p.g_max),
+    };
+    let offset = g_ref - g_0;
+    let e = omega_ref - omega - offset * p.R_p;
+    let u = u_0 - offset * droop;
+    let dx_i_dt = match mode {
+        Windup::Integrating => e * p.k_i,
+        _ => R::cst(0.0),
     };
     let dg_dt = ((g_ref - g) / p.T_G).clamp(-p.g_rate, p.g_rate);
     GovernorOut {
+        e,
         u,
         g_ref,
         dx_i_dt,
@@ -274,7 +304,7 @@ mod tests {
     #[test]
     fn proportional_and_integral_action_at_rest() {
         let p = GovernorParams::default();
-        let o = governor(&p, Windup::Integrating, 1.0, 0.99, 0.0, 0.5, 0.5);
+        let o = governor(&p, Windup::Integrating, 1.0, 0.99, 0.0, 0.5, 0.5, 0.5);
         assert!((o.u - (0.5 + 1.8 * 0.01)).abs() < 1e-15);
         assert!((o.dx_i_dt - 0.172 * 0.01).abs() < 1e-15);
         // (g_ref - g)/T_G = 0.036 < g_rate: not rate limited.
@@ -285,19 +315,19 @@ mod tests {
     fn rate_limit_and_saturation() {
         let p = GovernorParams::default();
         let held = Windup::HeldHigh;
-        let o = governor(&p, held, 1.0, 0.5, 0.0, 0.9, 0.2);
+        let o = governor(&p, held, 1.0, 0.5, 0.0, 0.9, 0.2, 0.5);
         assert_eq!(o.g_ref, 1.0);
         assert_eq!(o.dg_dt, 0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the upper limit with e > 0");
-        let o = governor(&p, Windup::HeldLow, 1.0, 1.5, 0.0, 0.1, 0.8);
+        let o = governor(&p, Windup::HeldLow, 1.0, 1.5, 0.0, 0.1, 0.8, 0.5);
         assert_eq!(o.g_ref, 0.0);
         assert_eq!(o.dg_dt, -0.05);
         assert_eq!(o.dx_i_dt, 0.0, "anti-windup at the lower limit with e < 0");
         // Sliding: g_ref on the limit whatever x_i holds, integrator still.
-        let o = governor(&p, Windup::SlidingHigh, 1.0, 0.99, 0.0, 0.3, 0.9);
+        let o = governor(&p, Windup::SlidingHigh, 1.0, 0.99, 0.0, 0.3, 0.9, 0.5);
         assert_eq!((o.g_ref, o.dx_i_dt), (1.0, 0.0));
         // Saturated high while e < 0 pulls back inwards: the integrator unwinds.
-        let o = governor(&p, Windup::Integrating, 1.0, 1.1, 0.0, 1.5, 1.0);
+        let o = governor(&p, Windup::Integrating, 1.0, 1.1, 0.0, 1.5, 1.0, 0.5);
         assert!(o.u > 1.0);
         assert!((o.dx_i_dt - 0.172 * -0.1).abs() < 1e-15);
     }
@@ -350,11 +380,96 @@ mod tests {
     #[test]
     fn derivative_acts_on_measured_speed_only() {
         let p = GovernorParams::default();
-        let a = governor(&p, Windup::Integrating, 1.0, 1.0, 0.0, 0.5, 0.5);
-        let b = governor(&p, Windup::Integrating, 0.95, 1.0, 0.0, 0.5, 0.5);
+        let a = governor(&p, Windup::Integrating, 1.0, 1.0, 0.0, 0.5, 0.5, 0.5);
+        let b = governor(&p, Windup::Integrating, 0.95, 1.0, 0.0, 0.5, 0.5, 0.5);
         // A reference step moves u by k_p*delta only: no derivative kick (D8).
         assert!(((a.u - b.u) - 1.8 * 0.05).abs() < 1e-14);
-        let c = governor(&p, Windup::Integrating, 1.0, 1.0, 0.01, 0.5, 0.5);
+        let c = governor(&p, Windup::Integrating, 1.0, 1.0, 0.01, 0.5, 0.5, 0.5);
         assert!(((a.u - c.u) - 0.696 * 0.01).abs() < 1e-15);
+    }
+
+    /// The droop's algebraic loop, checked from what the governor returns:
+    /// e from g_ref by the droop law, u from e by the PID sum, g_ref the
+    /// clamp of u, in each region (free, clamped high, clamped low).
+    #[test]
+    fn droop_loop_is_solved_consistently() {
+        let p = GovernorParams {
+            R_p: 0.05,
+            ..GovernorParams::default()
+        };
+        let g_0 = 0.6;
+        let mut regions = [0; 3];
+        for omega in [0.5, 0.9, 0.98, 0.995, 1.0, 1.003, 1.02, 1.1, 1.6] {
+            for (x_i, w_dot) in [
+                (0.6, 0.0),
+                (0.2, 0.01),
+                (0.95, -0.02),
+                (1.3, 0.0),
+                (-0.2, 0.0),
+            ] {
+                let o = governor(&p, Windup::Integrating, 1.0, omega, w_dot, x_i, 0.5, g_0);
+                let e = 1.0 - omega - p.R_p * (o.g_ref - g_0);
+                let u = p.k_p * e + x_i - p.k_d * w_dot;
+                assert!((o.e - e).abs() < 1e-15, "e {} vs {e}", o.e);
+                assert!((o.u - u).abs() < 1e-14, "u {} vs {u}", o.u);
+                assert!((o.g_ref - u.clamp(p.g_min, p.g_max)).abs() < 1e-14);
+                assert!((o.dx_i_dt - p.k_i * e).abs() < 1e-15);
+                regions[if o.g_ref >= p.g_max {
+                    1
+                } else if o.g_ref <= p.g_min {
+                    2
+                } else {
+                    0
+                }] += 1;
+            }
+        }
+        assert!(
+            regions.iter().all(|&n| n > 0),
+            "every region covered: {regions:?}"
+        );
+        // Sliding: g_ref on the limit, e and u from it.
+        let o = governor(&p, Windup::SlidingHigh, 1.0, 0.99, 0.0, 0.3, 0.9, g_0);
+        assert_eq!(o.g_ref, 1.0);
+        assert!((o.e - (0.01 - 0.05 * 0.4)).abs() < 1e-15);
+        assert!((o.u - (1.8 * o.e + 0.3)).abs() < 1e-15);
+    }
+
+    /// At rest (e = 0) the droop law holds: omega - omega_ref = -R_p*(g - g_0).
+    #[test]
+    fn droop_at_rest_trades_speed_for_opening() {
+        let p = GovernorParams {
+            R_p: 0.04,
+            ..GovernorParams::default()
+        };
+        let (g_0, omega) = (0.5, 0.99);
+        // The integrator at rest: x_i such that g_ref = g_0 + (1 - omega)/R_p.
+        let g = g_0 + 0.01 / 0.04;
+        let o = governor(&p, Windup::Integrating, 1.0, omega, 0.0, g, g, g_0);
+        assert!((o.g_ref - g).abs() < 1e-14 && o.e.abs() < 1e-15 && o.dg_dt.abs() < 1e-13);
+    }
+
+    /// With R_p = 0 the governor is the droop-free one, bit for bit.
+    #[test]
+    fn zero_droop_is_the_droop_free_governor() {
+        let p = GovernorParams::default();
+        for (omega, x_i, w_dot) in [(0.97, 0.4, 0.003), (1.2, 0.1, -0.1), (0.5, 0.9, 0.0)] {
+            let o = governor(&p, Windup::Integrating, 1.0, omega, w_dot, x_i, 0.5, 0.37);
+            let e = 1.0 - omega;
+            let u = e * p.k_p + x_i - w_dot * p.k_d;
+            assert_eq!((o.e, o.u, o.g_ref), (e, u, u.clamp(p.g_min, p.g_max)));
+            assert_eq!(o.dx_i_dt, e * p.k_i);
+        }
+    }
+
+    #[test]
+    fn droop_outside_its_range_is_refused() {
+        for bad in [-1e-9, 0.2000001, f64::NAN, f64::INFINITY] {
+            let p = GovernorParams {
+                R_p: bad,
+                ..GovernorParams::default()
+            };
+            let e = p.validate().unwrap_err().0;
+            assert!(e.contains("R_p = ") && e.contains("[0, 0.2]"), "{e}");
+        }
     }
 }

@@ -3,7 +3,7 @@
 #![allow(non_snake_case)]
 
 use super::best_speed;
-use super::equilibrium::{fill_state, opening};
+use super::equilibrium::{fill_state, largest_power, opening, steady_point};
 use super::governor::{Windup, GUARDS};
 use super::system::{Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE};
 use super::{
@@ -29,6 +29,9 @@ enum Solver {
 /// gives both errors below 1e-9 relative, far inside any coupling error.
 pub const OUTPUT_RATE_STEP: f64 = 1e-6;
 
+/// Speed step of the central difference that gives dP_avail/domega.
+const AVAIL_SLOPE_STEP: f64 = 1e-6;
+
 /// A step that ended before its end time; the plant stays at `t`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepError {
@@ -44,6 +47,8 @@ pub struct Simulator {
     solver: Solver,
     /// The last omega_best(P) found, as (P, omega_best), for the present parameters.
     best: Cell<Option<(f64, f64)>>,
+    /// The last P_avail found, as (omega, g, P_avail), for the present parameters.
+    avail: Cell<Option<(f64, f64, f64)>>,
 }
 
 /// What changes in time, for saving and restoring a run.
@@ -59,6 +64,8 @@ pub struct DynamicState {
     /// that instant.
     pub windup: Windup,
     pub switches_at: (f64, u32),
+    /// The droop's load reference (the initial equilibrium's opening).
+    pub g_0: f64,
     /// The governor's speed reference (the rate-limited omega_best with
     /// speed_reference = 2; the input omega_ref otherwise).
     pub omega_set: f64,
@@ -82,6 +89,7 @@ impl Simulator {
             ));
         }
         let g0 = opening(&sim.ode)?;
+        sim.ode.g_0 = g0;
         let n = sim.ode.dim();
         let waves = fill_state(&sim.ode, g0, &mut sim.x[..n]);
         sim.ode.waves.reset(t0, waves);
@@ -144,6 +152,7 @@ impl Simulator {
             t: t0,
             solver,
             best: Cell::new(None),
+            avail: Cell::new(None),
         })
     }
 
@@ -167,6 +176,36 @@ impl Simulator {
     /// d omega_best/dP_g at the present P_g.
     pub fn omega_best_slope(&self) -> f64 {
         best_speed::slope(&self.ode, self.ode.inputs_at(self.t).P_g)
+    }
+
+    /// P_avail: the largest steady P_m at the present speed and head with g
+    /// in [g_min, g_max] (searched once per speed), and the opening giving it.
+    fn available(&self) -> (f64, f64, f64) {
+        let omega = self.ode.speed(self.t, self.states());
+        match self.avail.get() {
+            Some(a) if a.0 == omega => a,
+            _ => {
+                let (g, P) = largest_power(&self.ode, omega);
+                // Finite for every parameter set the FMU accepts; never NaN.
+                let a = (omega, g, if P.is_finite() { P } else { 0.0 });
+                self.avail.set(Some(a));
+                a
+            }
+        }
+    }
+
+    pub fn P_avail(&self) -> f64 {
+        self.available().2
+    }
+
+    /// dP_avail/domega: the partial derivative at the maximising opening
+    /// (on a limit, or at an interior maximum where dP/dg = 0), by a central
+    /// difference (about 1e-10 relative).
+    pub fn P_avail_slope(&self) -> f64 {
+        let (omega, g, _) = self.available();
+        let h = AVAIL_SLOPE_STEP;
+        let P = |w: f64| steady_point(&self.ode, g, w).P_m;
+        (P(omega + h) - P(omega - h)) / (2.0 * h)
     }
 
     /// The governor's speed reference now, and its rate.
@@ -301,6 +340,7 @@ impl Simulator {
             let n = self.ode.dim();
             self.ode.mark_change(self.t, &self.x[..n]);
             self.best.set(None);
+            self.avail.set(None);
         }
         self.ode.p = p;
         Ok(())
@@ -391,6 +431,7 @@ impl Simulator {
             pending_breaks: self.ode.pending.iter().copied().collect(),
             windup: self.ode.windup,
             switches_at: self.ode.switches_at,
+            g_0: self.ode.g_0,
             omega_set: self.omega_set().0,
         }
     }
@@ -418,6 +459,7 @@ impl Simulator {
         self.ode.pending.extend(d.pending_breaks.iter().copied());
         self.ode.windup = d.windup;
         self.ode.switches_at = d.switches_at;
+        self.ode.g_0 = d.g_0;
         if self.best_efficiency() {
             self.ode.inputs.omega_ref = d.omega_set;
             self.ode.input_rates.omega_ref = 0.0;

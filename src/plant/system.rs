@@ -86,6 +86,8 @@ pub struct Algebraics<R = f64> {
     pub h_t: R,
     pub P_m: R,
     pub eta_h: R,
+    /// The governor's speed error (droop included) and output.
+    pub e: R,
     pub u: R,
     pub g_ref: R,
     /// Waves leaving the ends (travelling wave only).
@@ -150,6 +152,8 @@ pub struct PlantOde {
     pub(crate) stop: Option<StopReason>,
     /// The anti-windup rule's discrete state (located switches).
     pub windup: Windup,
+    /// The opening of the initial equilibrium: the droop's load reference.
+    pub g_0: f64,
     /// (time, count) of the switches located at one instant, so that a
     /// chattering classification cannot stall the integrator.
     pub(crate) switches_at: (f64, u32),
@@ -229,6 +233,7 @@ impl PlantOde {
             wave_spacing: MIN_SPACING_PER_T_E * p.T_e,
             stop: None,
             windup: Windup::Integrating,
+            g_0: 0.0,
             switches_at: (f64::NAN, 0),
             steps_left: u64::MAX,
             steps_budget: u64::MAX,
@@ -450,7 +455,9 @@ impl PlantOde {
             w_dot,
             x[X_I],
             x[G],
+            self.g_0,
         );
+        a.e = gov.e;
         a.u = gov.u;
         a.g_ref = gov.g_ref;
         a.h_0 = R::cst(p.gross_head(self.s.turbine));
@@ -494,17 +501,21 @@ impl PlantOde {
         [h_j + self.Z_0 * q_in, W_minus]
     }
 
+    /// The speed evaluate() would report, without the rest of it.
+    pub fn speed(&self, t: f64, x: &[f64]) -> f64 {
+        if self.s.shaft == ShaftModel::Internal {
+            x[OMEGA]
+        } else {
+            self.inputs_at(t).omega_shaft
+        }
+    }
+
     /// Checks of docs/model.md §8 on an accepted state.
     pub(crate) fn check(&self, t: f64, x: &[f64]) -> Option<StopReason> {
         if x.iter().any(|v| !v.is_finite()) {
             return Some(StopReason::NotFinite);
         }
-        // The speed evaluate() would report, without the rest of it.
-        let omega = if self.s.shaft == ShaftModel::Internal {
-            x[OMEGA]
-        } else {
-            self.inputs_at(t).omega_shaft
-        };
+        let omega = self.speed(t, x);
         if omega < self.p.omega_min {
             return Some(StopReason::Stall { omega });
         }
@@ -524,18 +535,24 @@ impl PlantOde {
         self.evaluate(t, x, None).u - x[X_I]
     }
 
-    /// dv/dt along the solution through (t, x), by a central difference.
+    /// dv/dt along the solution through (t, x) with g_ref held on its limit,
+    /// by a central difference: how u moves on a limit without the
+    /// integrator. The droop term k_p*R_p*(g_ref - g_0) is then constant, so
+    /// it is left out of the differenced v (between limits it would move
+    /// with g_ref and blur the rate across a limit's kink).
     fn v_dot(&self, t: f64, x: &[f64]) -> f64 {
         let n = x.len();
         let mut f = [0.0; NX_MAX];
         self.rhs(t, x, &mut f[..n]);
         let dt = V_DOT_STEP;
+        let droop = self.p.governor.k_p * self.p.governor.R_p;
         let along = |s: f64| {
             let mut y = [0.0; NX_MAX];
             for ((y, &x), &f) in y[..n].iter_mut().zip(x).zip(&f[..n]) {
                 *y = x + s * dt * f;
             }
-            self.v(t + s * dt, &y[..n])
+            let a = self.evaluate(t + s * dt, &y[..n], None);
+            a.u - y[X_I] + droop * (a.g_ref - self.g_0)
         };
         (along(1.0) - along(-1.0)) / (2.0 * dt)
     }
@@ -543,12 +560,18 @@ impl PlantOde {
     /// The governor's switching functions at (t, x) in the current mode.
     pub(crate) fn guards(&self, t: f64, x: &[f64]) -> [f64; GUARDS] {
         let a = self.evaluate(t, x, None);
-        let e = self.inputs_at(t).omega_ref - a.omega;
         let v_dot = match self.windup {
             Windup::SlidingLow | Windup::SlidingHigh => self.v_dot(t, x),
             _ => 0.0,
         };
-        governor::guards(&self.p.governor, self.windup, e, a.u, v_dot, x[G].max(0.0))
+        governor::guards(
+            &self.p.governor,
+            self.windup,
+            a.e,
+            a.u,
+            v_dot,
+            x[G].max(0.0),
+        )
     }
 }
 
@@ -673,7 +696,7 @@ impl OdeSystem for PlantOde {
         if let Some(x_i) = governor::sliding_integrator(&gp, self.windup, v) {
             x[X_I] = x_i;
         }
-        let e = self.inputs_at(t).omega_ref - self.evaluate(t, x, None).omega;
+        let e = self.evaluate(t, x, None).e;
         let u = v + x[X_I];
         let next = governor::classify(&gp, e, u, self.v_dot(t, x));
         if next != self.windup {

@@ -14,6 +14,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_PATH = ROOT / "target" / "fmu" / "VSHP.fmu"
@@ -27,7 +28,7 @@ ADAPTIVE, RK4 = 1, 2
 OUTPUTS = [
     "omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
     "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h",
-    "eta_total", "omega_best", "omega_set",
+    "eta_total", "omega_best", "omega_set", "P_avail",
 ]
 
 
@@ -340,3 +341,60 @@ def linearised_plant_with_limits(p, P_g0, P_g, t_step, t_end, t_eval):
         out["omega"][i], out["g"][i], out["x_i"][i] = yy[0], yy[2], x_i
         out["P_m"][i] = 3.0 * yy[3] - 2.0 * max(yy[2], 0.0)
     return out, switches
+
+
+def steady_power(turbine, g, omega, h_0=1.0, p=DEFAULTS):
+    """P_m of the steady state at opening g and speed omega (§3-§4 at rest:
+    no tank flow, so the head at the turbine is h_0 less the tunnel and
+    penstock friction; Hygov's own column has none, Linearised has P_m = g).
+    The flow is found by brentq on the momentum balance itself."""
+    F = p["f_p1"] + p["f_p2"]
+    if turbine == "linearised":
+        return g
+    if turbine in ("ieee", "hygov"):
+        if g <= 0.0:
+            return 0.0
+        if turbine == "hygov":
+            q, h = g * math.sqrt(h_0), h_0
+        else:
+            # q = g*sqrt(h) with h = h_0 - F*q^2.
+            q = brentq(lambda q: q - g * math.sqrt(max(h_0 - F * q * q, 0.0)), 0.0,
+                       math.sqrt(h_0 / F) if F > 0 else 10.0, xtol=1e-15, rtol=1e-15)
+            h = h_0 - F * q * q
+        return p["A_t"] * h * (q - p["q_nl"]) - p["D_t"] * g * (omega - 1.0)
+    r, m = p["Q_Rt"] / p["Q_R"], p["H_R"] / p["H_Rt"]
+    kappa = g / r
+    if kappa <= 0.0:
+        return 0.0
+    a1R = p["alpha_1R"]
+
+    def head(q_t):
+        q = r * q_t
+        return m * (h_0 - F * q * q) - q_t * q_t / kappa ** 2 - p["sigma"] * (omega ** 2 - 1.0)
+
+    if head(0.0) <= 0.0:
+        return 0.0  # the centrifugal head stops the flow
+    q_t = brentq(head, 0.0, 10.0, xtol=1e-15, rtol=1e-15)
+    a1 = math.asin(kappa * math.sin(a1R))
+    m_s = p["xi"] * (q_t / kappa) * (math.cos(a1) + math.tan(a1R) * math.sin(a1))
+    return q_t * (m_s - p["psi"] * omega) * omega / eta_R(p)
+
+
+def largest_steady_power(turbine, omega, h_0=1.0, p=DEFAULTS):
+    """max over g in [g_min, g_max] of `steady_power`: a grid of 1001
+    openings for the global maximum, polished by scipy's bounded scalar
+    minimiser around the best grid point, the ends compared too."""
+    lo, hi = p["g_min"], p["g_max"]
+    grid = np.linspace(lo, hi, 1001)
+    vals = [steady_power(turbine, g, omega, h_0, p) for g in grid]
+    k = int(np.argmax(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    res = minimize_scalar(lambda g: -steady_power(turbine, g, omega, h_0, p), bounds=(a, b),
+                          method="bounded", options=dict(xatol=1e-12))
+    return max(-res.fun, vals[0], vals[-1], vals[k])
+
+
+def opening_for(turbine, P, omega, h_0=1.0, p=DEFAULTS):
+    """The smallest opening whose steady power at omega is P (brentq)."""
+    return brentq(lambda g: steady_power(turbine, g, omega, h_0, p) - P, 1e-6, p["g_max"],
+                  xtol=1e-15, rtol=1e-15)

@@ -1,0 +1,125 @@
+"""Permanent droop R_p (docs/model.md §6) and the available power P_avail
+(§7.2), through FMPy, against steady states solved here by scipy on the
+steady equations of §3-§4 (physics_ref.steady_power), not read from the FMU."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+
+from physics_ref import (DEFAULTS, TURBINES, Plant, largest_steady_power, opening_for,
+                         steady_power)
+
+R_P = 0.05
+EXTERNAL = 2
+# On the external shaft the droop loop settles with the rate
+# k_i*R_p/(1 + k_p*R_p) (about 0.008 1/s at the default k_i): a faster
+# integrator lets a run of a few hundred seconds come to rest to far below
+# the 1e-6 checked. (On the internal shaft k_i = 1 is unstable with the
+# default k_p, k_d; the default gains settle there within 500 s.)
+K_I = 1.0
+# The steady states do not depend on the penstock model; the rigid one comes
+# to rest to rounding (the lossless travelling wave keeps a ~1e-7 ripple in
+# q and P_m at a fixed opening, independent of the governor).
+RIGID = 1
+
+
+def settled(p, names, stop, dt, events):
+    """Runs to `stop`; the last sample, after checking the last 20 s are at rest."""
+    t, Y = p.run(names, stop, dt, events)
+    tail = Y[t >= stop - 20.0]
+    assert np.ptp(tail, axis=0).max() < 1e-8, "not at rest at the end of the run"
+    return dict(zip(names, Y[-1])), dict(zip(names, Y[0]))
+
+
+@pytest.mark.parametrize("turbine", ["euler", "ieee", "hygov"])
+def test_fixed_speed_unit_on_the_grid_settles_on_its_droop(fmu_path, turbine):
+    """External shaft held at the grid's speed, 1 -> 0.99 at 5 s: the opening
+    settles where the droop law puts it, g = g_0 + (omega_ref - omega)/R_p,
+    and the power is that of scipy's steady state at that opening and speed."""
+    params = dict(turbine_model=TURBINES[turbine], penstock_model=RIGID, shaft_model=EXTERNAL,
+                  R_p=R_P, k_i=K_I)
+    names = ["omega", "g", "g_ref", "P_m", "P_avail"]
+    with Plant(fmu_path, params, dict(P_g=0.5, omega_ref=1.0, omega_shaft=1.0),
+               tolerance=1e-9) as p:
+        end, start = settled(p, names, 600.0, 0.5, {10: dict(omega_shaft=0.99)})
+    g_0 = opening_for(turbine, 0.5, 1.0)
+    assert start["g"] == pytest.approx(g_0, abs=1e-9)
+    assert end["omega"] == 0.99
+    # The droop law, from the FMU's own outputs.
+    assert abs(end["omega"] - 1.0 + R_P * (end["g"] - start["g"])) < 1e-6
+    assert abs(end["g_ref"] - end["g"]) < 1e-9
+    # The opening and power against scipy's steady state.
+    g = g_0 + 0.01 / R_P
+    assert end["g"] == pytest.approx(g, abs=1e-6)
+    assert end["P_m"] == pytest.approx(steady_power(turbine, g, 0.99), abs=1e-6)
+    assert end["P_avail"] == pytest.approx(largest_steady_power(turbine, 0.99), abs=1e-6)
+
+
+@pytest.mark.parametrize("turbine", ["euler", "ieee", "linearised"])
+def test_load_step_settles_at_the_droop_speed(fmu_path, turbine):
+    """Internal shaft, P_g 0.6 -> 0.7 at 5 s: the speed settles at
+    omega_ref - R_p*(g - g_0), with g and omega solved together by scipy
+    (P_m(g, omega) = 0.7 and the droop law)."""
+    params = dict(turbine_model=TURBINES[turbine], penstock_model=RIGID, R_p=R_P)
+    names = ["omega", "g", "P_m"]
+    with Plant(fmu_path, params, dict(P_g=0.6, omega_ref=1.0), tolerance=1e-9) as p:
+        end, start = settled(p, names, 800.0, 0.5, {10: dict(P_g=0.7)})
+    g_0 = opening_for(turbine, 0.6, 1.0)
+    assert start["g"] == pytest.approx(g_0, abs=1e-9)
+
+    def eqs(z):
+        g, omega = z
+        return [steady_power(turbine, g, omega) - 0.7, omega - 1.0 + R_P * (g - g_0)]
+
+    g, omega = fsolve(eqs, [g_0 + 0.1, 0.995], xtol=1e-13)
+    assert np.abs(eqs([g, omega])).max() < 1e-12
+    assert omega < 1.0 - 1e-3, "the droop must show"
+    assert end["omega"] == pytest.approx(omega, abs=1e-6)
+    assert end["g"] == pytest.approx(g, abs=1e-6)
+    assert end["P_m"] == pytest.approx(0.7, abs=1e-6)
+
+
+def test_without_droop_the_speed_returns_to_the_reference(fmu_path):
+    """The same load step with R_p = 0: the integrator brings omega back to 1
+    (the droop term is what moves it in the test above)."""
+    params = dict(turbine_model=TURBINES["ieee"], penstock_model=RIGID)
+    with Plant(fmu_path, params, dict(P_g=0.6, omega_ref=1.0), tolerance=1e-9) as p:
+        end, _ = settled(p, ["omega", "P_m"], 800.0, 0.5, {10: dict(P_g=0.7)})
+    assert end["omega"] == pytest.approx(1.0, abs=1e-6)
+
+
+CASES = [(t, w, h) for t in TURBINES for w in (0.85, 0.95, 1.0, 1.1) for h in (1.0, 0.8)]
+
+
+@pytest.mark.parametrize("turbine, omega, h_0", CASES,
+                         ids=[f"{t}-w{w}-h{h}" for t, w, h in CASES])
+def test_available_power_is_the_largest_steady_power(fmu_path, turbine, omega, h_0):
+    """External shaft at omega_shaft = omega: P_avail is scipy's maximum of
+    the steady power over g in [g_min, g_max] at that speed and head."""
+    params = dict(turbine_model=TURBINES[turbine], shaft_model=EXTERNAL, h_0=h_0)
+    with Plant(fmu_path, params, dict(P_g=0.5, omega_shaft=omega)) as p:
+        got = p.get(["P_avail"])[0]
+    want = largest_steady_power(turbine, omega, h_0)
+    assert abs(got - want) < 1e-6, f"P_avail = {got}, scipy {want}"
+    if turbine == "linearised":
+        assert got == DEFAULTS["g_max"]
+
+
+@pytest.mark.parametrize("turbine", ["euler", "ieee"])
+def test_available_power_follows_the_speed_and_the_limit(fmu_path, turbine):
+    """P_avail moves with the external shaft's speed during a run, and with
+    a lower g_max (the largest power is then reached at the limit)."""
+    params = dict(turbine_model=TURBINES[turbine], shaft_model=EXTERNAL)
+    with Plant(fmu_path, params, dict(P_g=0.5, omega_shaft=1.0)) as p:
+        p.run(["P_avail"], 2.0, 0.5, {2: dict(omega_shaft=0.9)})
+        at_09 = p.get(["P_avail"])[0]
+        p.set(dict(g_max=0.8))
+        p.run(["P_avail"], 3.0, 0.5)
+        limited = p.get(["P_avail"])[0]
+    assert at_09 == pytest.approx(largest_steady_power(turbine, 0.9), abs=1e-6)
+    lower = dict(DEFAULTS, g_max=0.8)
+    assert limited == pytest.approx(largest_steady_power(turbine, 0.9, p=lower), abs=1e-6)
+    assert limited == pytest.approx(steady_power(turbine, 0.8, 0.9), abs=1e-6)
+    assert math.isfinite(limited) and limited < at_09

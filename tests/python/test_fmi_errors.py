@@ -238,3 +238,24 @@ def test_terminate_then_step(stepping):
 
 def test_null_arrays_are_refused(stepping):
     refused(stepping, lambda: stepping.fmi2GetReal(stepping.component, None, 1, None), "null pointer")
+
+
+@pytest.mark.parametrize("value, shown", [(-0.01, "R_p = -0.01"), (0.2000001, "R_p = 0.2000001"),
+                                          (math.nan, "R_p = NaN"), (math.inf, "R_p = inf")])
+def test_droop_outside_its_range_is_refused_and_changes_nothing(make_slave, vr, value, shown):
+    """R_p is fixed, range [0, 0.2]: a bad value in initialisation is refused
+    with the variable, value and range named, and the earlier value kept."""
+    s = make_slave()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([vr["R_p"]], [0.04])
+    message = refused(s, lambda: s.setReal([vr["R_p"]], [value]), "fmi2SetReal")
+    assert "R_p" in message and "[0, 0.2]" in message, message
+    assert shown.split(" = ")[1].lower() in message.lower(), message
+    assert s.getReal([vr["R_p"]]) == [0.04]
+
+
+def test_droop_is_fixed_while_stepping(stepping, vr):
+    refused(stepping, lambda: stepping.setReal([vr["R_p"]], [0.05]),
+            "fmi2SetReal", "R_p", "fixed", "StepComplete")
+    assert stepping.getReal([vr["R_p"]]) == [0.0]

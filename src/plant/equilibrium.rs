@@ -14,9 +14,14 @@ use crate::numerics::roots::{brent, maximise};
 /// reachable power.
 const SCAN: usize = 200;
 
-/// Width in g of the final bracket of the search for the largest power: its
-/// error in power is at most the slope times this, far below 1e-6.
-const G_TOL: f64 = 1e-10;
+/// Width in g of the final bracket of the search for the largest power. A
+/// maximum on a limit is the limit itself; at an interior maximum the error
+/// in power is of the order of P_gg*G_TOL^2, far below 1e-12.
+const G_TOL: f64 = 1e-7;
+
+/// Step inwards from a limit that tells whether the power still rises
+/// towards it (its change, slope*1e-6, is far above rounding).
+const LIMIT_PROBE: f64 = 1e-6;
 
 /// Steady mechanical power and flow at opening g and speed omega.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,24 +97,55 @@ pub fn operating_speed(ode: &PlantOde) -> f64 {
 /// range (friction losses grow with the flow) or on a limit.
 pub fn largest_power(ode: &PlantOde, omega: f64) -> (f64, f64) {
     let gp = &ode.p.governor;
+    best_between(ode, omega, gp.g_min, gp.g_max, SCAN)
+}
+
+/// The largest steady power at `omega` near `g_near`, the opening of the
+/// largest power at a nearby speed (whose curve has the same shape): on a
+/// limit where the power still rises towards it, that limit; otherwise the
+/// maximum within one sample spacing of the full search from `g_near`. None
+/// if that maximum lies on an end of its bracket that is not a limit (it
+/// may lie beyond).
+pub fn largest_power_near(ode: &PlantOde, omega: f64, g_near: f64) -> Option<(f64, f64)> {
+    let gp = &ode.p.governor;
     let (lo, hi) = (gp.g_min, gp.g_max);
-    let power = |g: f64| {
+    let power = finite_power(ode, omega);
+    for (limit, inwards) in [(hi, -LIMIT_PROBE), (lo, LIMIT_PROBE)] {
+        if g_near == limit {
+            let P = power(limit);
+            if P >= power(limit + inwards) {
+                return Some((limit, P));
+            }
+        }
+    }
+    let width = (hi - lo) / SCAN as f64;
+    let (a, b) = ((g_near - width).max(lo), (g_near + width).min(hi));
+    let (g, P) = best_between(ode, omega, a, b, 2);
+    ((g != a || a == lo) && (g != b || b == hi)).then_some((g, P))
+}
+
+/// Steady power at (g, omega), -inf where it is not finite (for `maximise`).
+fn finite_power(ode: &PlantOde, omega: f64) -> impl Fn(f64) -> f64 + '_ {
+    move |g| {
         let P = steady_point(ode, g, omega).P_m;
         if P.is_finite() {
             P
         } else {
             f64::NEG_INFINITY
         }
-    };
-    let found = maximise(power, lo, hi, SCAN, G_TOL).unwrap_or(hi);
-    // A maximum on a limit is the limit itself, not a point within G_TOL of it.
-    [found, lo, hi]
+    }
+}
+
+/// The largest steady power at `omega` with g in [a, b]: the best of `scan`
+/// + 1 samples refined by golden section, compared with both ends (a
+/// maximum on an end is the end itself, not a point within G_TOL of it).
+fn best_between(ode: &PlantOde, omega: f64, a: f64, b: f64, scan: usize) -> (f64, f64) {
+    let power = finite_power(ode, omega);
+    let found = maximise(&power, a, b, scan, G_TOL).unwrap_or(b);
+    [found, a, b]
         .map(|g| (g, power(g)))
         .into_iter()
-        .fold(
-            (hi, f64::NEG_INFINITY),
-            |b, c| if c.1 > b.1 { c } else { b },
-        )
+        .fold((b, f64::NEG_INFINITY), |m, c| if c.1 > m.1 { c } else { m })
 }
 
 /// Finds g0 with P_m(g0) = P_g at the operating speed; the smallest such

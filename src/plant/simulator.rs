@@ -3,7 +3,7 @@
 #![allow(non_snake_case)]
 
 use super::best_speed;
-use super::equilibrium::{fill_state, largest_power, opening, steady_point};
+use super::equilibrium::{fill_state, largest_power, largest_power_near, opening, steady_point};
 use super::governor::{Windup, GUARDS};
 use super::system::{Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE};
 use super::{
@@ -32,6 +32,20 @@ pub const OUTPUT_RATE_STEP: f64 = 1e-6;
 /// Speed step of the central difference that gives dP_avail/domega.
 const AVAIL_SLOPE_STEP: f64 = 1e-6;
 
+/// Spacing of the node speeds at which P_avail's opening is searched over
+/// the whole range: over 1e-3 in speed the power curve keeps its shape, so
+/// the maximum moves by far less than the full search's sample spacing.
+const AVAIL_NODE: f64 = 1e-3;
+const NO_NODES: [(f64, f64); 2] = [(f64::NAN, f64::NAN); 2];
+
+/// P_avail at one speed, and the opening that gives it.
+#[derive(Clone, Copy, Debug)]
+struct Available {
+    omega: f64,
+    g: f64,
+    P: f64,
+}
+
 /// A step that ended before its end time; the plant stays at `t`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepError {
@@ -47,8 +61,11 @@ pub struct Simulator {
     solver: Solver,
     /// The last omega_best(P) found, as (P, omega_best), for the present parameters.
     best: Cell<Option<(f64, f64)>>,
-    /// The last P_avail found, as (omega, g, P_avail), for the present parameters.
-    avail: Cell<Option<(f64, f64, f64)>>,
+    /// The last P_avail found, for the present parameters.
+    avail: Cell<Option<Available>>,
+    /// The openings of the largest power at the last two node speeds
+    /// (node, g), for the present parameters.
+    avail_nodes: Cell<[(f64, f64); 2]>,
 }
 
 /// What changes in time, for saving and restoring a run.
@@ -153,6 +170,7 @@ impl Simulator {
             solver,
             best: Cell::new(None),
             avail: Cell::new(None),
+            avail_nodes: Cell::new(NO_NODES),
         })
     }
 
@@ -179,30 +197,46 @@ impl Simulator {
     }
 
     /// P_avail: the largest steady P_m at the present speed and head with g
-    /// in [g_min, g_max] (searched once per speed), and the opening giving it.
-    fn available(&self) -> (f64, f64, f64) {
+    /// in [g_min, g_max], found once per speed. A full search of the
+    /// opening range (about 240 steady states, 70 us for Euler) is done once
+    /// per node speed, a multiple of AVAIL_NODE; at the present speed the
+    /// maximum is followed from the node's opening (2 steady states on a
+    /// limit, about 30 inside). So P_avail is a function of the speed and
+    /// the parameters alone, whatever was read before.
+    fn available(&self) -> Available {
         let omega = self.ode.speed(self.t, self.states());
-        match self.avail.get() {
-            Some(a) if a.0 == omega => a,
-            _ => {
-                let (g, P) = largest_power(&self.ode, omega);
-                // Finite for every parameter set the FMU accepts; never NaN.
-                let a = (omega, g, if P.is_finite() { P } else { 0.0 });
-                self.avail.set(Some(a));
-                a
-            }
+        if let Some(a) = self.avail.get().filter(|a| a.omega == omega) {
+            return a;
         }
+        let node = (omega / AVAIL_NODE).round();
+        let mut nodes = self.avail_nodes.get();
+        let g_node = match nodes.iter().find(|n| n.0 == node) {
+            Some(n) => n.1,
+            None => {
+                let g = largest_power(&self.ode, node * AVAIL_NODE).0;
+                nodes = [(node, g), nodes[0]];
+                self.avail_nodes.set(nodes);
+                g
+            }
+        };
+        let (g, P) = largest_power_near(&self.ode, omega, g_node)
+            .unwrap_or_else(|| largest_power(&self.ode, omega));
+        // Finite for every parameter set the FMU accepts; never NaN.
+        let P = if P.is_finite() { P } else { 0.0 };
+        let a = Available { omega, g, P };
+        self.avail.set(Some(a));
+        a
     }
 
     pub fn P_avail(&self) -> f64 {
-        self.available().2
+        self.available().P
     }
 
     /// dP_avail/domega: the partial derivative at the maximising opening
     /// (on a limit, or at an interior maximum where dP/dg = 0), by a central
     /// difference (about 1e-10 relative).
     pub fn P_avail_slope(&self) -> f64 {
-        let (omega, g, _) = self.available();
+        let Available { omega, g, .. } = self.available();
         let h = AVAIL_SLOPE_STEP;
         let P = |w: f64| steady_point(&self.ode, g, w).P_m;
         (P(omega + h) - P(omega - h)) / (2.0 * h)
@@ -341,6 +375,7 @@ impl Simulator {
             self.ode.mark_change(self.t, &self.x[..n]);
             self.best.set(None);
             self.avail.set(None);
+            self.avail_nodes.set(NO_NODES);
         }
         self.ode.p = p;
         Ok(())

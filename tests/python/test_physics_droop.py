@@ -123,3 +123,24 @@ def test_available_power_follows_the_speed_and_the_limit(fmu_path, turbine):
     assert limited == pytest.approx(largest_steady_power(turbine, 0.9, p=lower), abs=1e-6)
     assert limited == pytest.approx(steady_power(turbine, 0.8, 0.9), abs=1e-6)
     assert math.isfinite(limited) and limited < at_09
+
+
+@pytest.mark.parametrize("turbine, f_p1", [("euler", 0.049), ("euler", 1.0), ("ieee", 1.0)])
+def test_available_power_along_a_speed_transient(fmu_path, turbine, f_p1):
+    """Internal shaft, a load step that swings the speed: P_avail at every
+    sampled speed is scipy's largest steady power there. With f_p1 = 1 the
+    power peaks inside the opening range (friction grows with the flow), so
+    the maximum itself is searched, not just the limit."""
+    params = dict(turbine_model=TURBINES[turbine], f_p1=f_p1)
+    lossy = dict(DEFAULTS, f_p1=f_p1)
+    with Plant(fmu_path, params, dict(P_g=0.3)) as p:
+        _, Y = p.run(["omega", "P_avail"], 40.0, 0.1, {50: dict(P_g=0.36)})
+    omega, P_avail = Y[::16].T
+    assert np.ptp(omega) > 5e-3, "the speed must move across several nodes"
+    for w, got in zip(omega, P_avail):
+        want = largest_steady_power(turbine, w, p=lossy)
+        assert abs(got - want) < 1e-6, f"omega = {w}: P_avail = {got}, scipy {want}"
+    if f_p1 == 1.0:
+        g = np.linspace(0.0, 1.0, 201)
+        peak = g[np.argmax([steady_power(turbine, x, omega[-1], p=lossy) for x in g])]
+        assert 0.05 < peak < 0.95, "the maximum must lie inside the range"

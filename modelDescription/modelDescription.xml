@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{eaec3fdb-dc10-9e5a-a0cc-0c9e457c8e64}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{803819b2-5ade-bb8f-e5e4-927d6b407e6a}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -410,6 +410,12 @@
     <ScalarVariable name="rk4_step" valueReference="119" description="Fixed internal step of the RK4 solver (solver = 2, which does not read max_step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="1.0" start="0.005"/>
     </ScalarVariable>
+    <ScalarVariable name="R_p" valueReference="120" description="Permanent droop of the governor (pu speed per pu opening): e = omega_ref - omega - R_p*(g_ref - g_0), g_0 the initial equilibrium&apos;s opening; 0 = none" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="0.2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_avail" valueReference="121" description="Largest steady mechanical power at the present speed and reservoir head with g &lt;= g_max (pu of P_R)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -435,6 +441,7 @@
       <Unknown index="65" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
       <Unknown index="117" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
       <Unknown index="118" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
+      <Unknown index="122" dependencies="43 44 45 46 56 57 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86"/>
     </Outputs>
     <Derivatives>
       <Unknown index="87"/>
@@ -535,6 +542,7 @@
       <Unknown index="111"/>
       <Unknown index="117"/>
       <Unknown index="118"/>
+      <Unknown index="122"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -12,7 +12,8 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import coupling_common as cc  # noqa: E402
 
 OUTPUTS = ["omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
-           "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h", "eta_total"]
+           "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h", "eta_total",
+           "P_avail"]
 
 
 def s1_slave(make_slave, vr, shaft_model=1, tolerance=1e-11):

@@ -144,3 +144,17 @@ def test_available_power_along_a_speed_transient(fmu_path, turbine, f_p1):
         g = np.linspace(0.0, 1.0, 201)
         peak = g[np.argmax([steady_power(turbine, x, omega[-1], p=lossy) for x in g])]
         assert 0.05 < peak < 0.95, "the maximum must lie inside the range"
+
+
+@pytest.mark.parametrize("turbine, f_p1", [("euler", 0.049), ("ieee", 1.0)])
+def test_available_power_derivative_in_speed(fmu_path, turbine, f_p1):
+    """fmi2GetDirectionalDerivative of P_avail along omega_shaft (external
+    shaft) is scipy's central difference of the largest steady power."""
+    params = dict(turbine_model=TURBINES[turbine], shaft_model=EXTERNAL, f_p1=f_p1)
+    with Plant(fmu_path, params, dict(P_g=0.3, omega_shaft=0.97)) as p:
+        [d] = p.slave.getDirectionalDerivative(p.vr(["P_avail"]), p.vr(["omega_shaft"]), [1.0])
+    lossy, h = dict(DEFAULTS, f_p1=f_p1), 1e-4
+    fd = (largest_steady_power(turbine, 0.97 + h, p=lossy)
+          - largest_steady_power(turbine, 0.97 - h, p=lossy)) / (2 * h)
+    assert abs(fd) > 0.05, "the power must depend on the speed"
+    assert d == pytest.approx(fd, rel=1e-5)

@@ -331,7 +331,8 @@ fn the_work_budget_counts_the_steps_the_solver_takes() {
 fn tangent_matches_central_differences() {
     // Exact directional derivatives (dual numbers) against central
     // differences of the right-hand side, at perturbed operating points of
-    // every model on the penstocks with a finite state.
+    // every model on the penstocks with a finite state, without and with
+    // the permanent droop (its loop through g_ref solved in the Jacobian too).
     let mut seed = 12345u64;
     let mut rand = move || {
         seed = seed
@@ -355,8 +356,14 @@ fn tangent_matches_central_differences() {
                 penstock,
                 ..Structure::default()
             };
-            for &(P_g, w) in &[(0.3, 1.0), (0.6, 0.9), (0.8, 1.1)] {
+            for &(P_g, w, R_p) in &[
+                (0.3, 1.0, 0.0),
+                (0.6, 0.9, 0.0),
+                (0.8, 1.1, 0.0),
+                (0.6, 1.0, 0.05),
+            ] {
                 let mut sim = start(s, P_g, w);
+                sim.ode.p.governor.R_p = R_p;
                 let n = sim.ode.dim();
                 // Move off the equilibrium so that every term is exercised.
                 let mut x = sim.states().to_vec();
@@ -394,7 +401,7 @@ fn tangent_matches_central_differences() {
                         let scale = fd.abs().max(f[i].du.abs()).max(1e-3);
                         assert!(
                             (fd - f[i].du).abs() <= 1e-6 * scale,
-                            "{s:?} at P_g {P_g}, omega {w}: d(dx_{i}) exact {} vs central {fd}",
+                            "{s:?} at P_g {P_g}, omega {w}, R_p {R_p}: d(dx_{i}) exact {} vs central {fd}",
                             f[i].du
                         );
                     }

@@ -533,11 +533,12 @@ def s2_input():
 
 
 @pytest.mark.parametrize("turbine", TURBINES)
-@pytest.mark.parametrize("penstock", [RIGID, LUMPED_TANH], ids=["rigid", "lumped_tanh"])
-def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
-    start = {"turbine_model": TURBINES[turbine], "penstock_model": penstock}
+@pytest.mark.parametrize("penstock, R_p", [(RIGID, 0.0), (LUMPED_TANH, 0.0), (RIGID, 0.05)],
+                         ids=["rigid", "lumped_tanh", "rigid-droop"])
+def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock, R_p):
+    start = {"turbine_model": TURBINES[turbine], "penstock_model": penstock, "R_p": R_p}
     common = dict(stop_time=STOP, output_interval=DT, input=s2_input(), start_values=start,
-                  output=COMPARED, relative_tolerance=RTOL)
+                  output=COMPARED + ["P_avail"], relative_tolerance=RTOL)
     me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", **common)
     cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
     # ME records the input event at 5 s twice (before and after): keep the after.
@@ -550,9 +551,12 @@ def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
     i5 = int(np.searchsorted(cs["time"], 5.0))
     assert np.ptp(cs["omega"][i5:]) > 1e-3, "the transient must be visible"
     assert abs(me["P_m"][i5 - 1] - 0.9) < 1e-6 and abs(me["omega"][i5 - 1] - 1.0) < 1e-9
-    for k in COMPARED:
+    for k in COMPARED + ["P_avail"]:
         err = np.max(np.abs(me[k] - cs[k]))
         assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"
+    if R_p:
+        # The droop holds the speed off the reference once the load is down.
+        assert abs(cs["omega"][-1] - 1.0) > 0.01
 
 
 def test_fixed_step_host_converges_to_co_simulation(fmu_path):

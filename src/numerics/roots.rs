@@ -116,9 +116,10 @@ pub fn brent<F: FnMut(f64) -> f64>(
 }
 
 /// The maximum of `f` over [lo, hi]: the best of `scan` + 1 samples, refined
-/// by golden section between its neighbours to a bracket of width `xtol`. `f` may be -inf where it is not
-/// defined; ties between two such points keep the bracket around the best
-/// point known. None if `f` is -inf at every sample.
+/// by golden section between its neighbours to a bracket of width `xtol`.
+/// `f` may be -inf where it is not defined; ties between two such points
+/// keep the bracket around the best point known. None if `f` is -inf at
+/// every sample.
 pub fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64, scan: usize, xtol: f64) -> Option<f64> {
     let at = |k: usize| lo + (hi - lo) * k as f64 / scan as f64;
     let (k, f_k) = (0..=scan)

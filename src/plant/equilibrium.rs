@@ -136,8 +136,8 @@ fn finite_power(ode: &PlantOde, omega: f64) -> impl Fn(f64) -> f64 + '_ {
     }
 }
 
-/// The largest steady power at `omega` with g in [a, b]: the best of `scan`
-/// + 1 samples refined by golden section, compared with both ends (a
+/// The largest steady power at `omega` with g in [a, b]: the best of the
+/// `scan` + 1 samples refined by golden section, compared with both ends (a
 /// maximum on an end is the end itself, not a point within G_TOL of it).
 fn best_between(ode: &PlantOde, omega: f64, a: f64, b: f64, scan: usize) -> (f64, f64) {
     let power = finite_power(ode, omega);

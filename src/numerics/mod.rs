@@ -1,6 +1,7 @@
 //! Generic numerics, independent of the plant: explicit Runge-Kutta
-//! integrators with dense output, a delay line for retarded values, a
-//! bracketing root finder, and the linear stability of a fixed step.
+//! integrators with dense output, a delay line for retarded values,
+//! bracketing root finders and a maximiser, and the linear stability of a
+//! fixed step.
 
 pub mod delay;
 pub mod dopri5;

@@ -158,3 +158,28 @@ def test_available_power_derivative_in_speed(fmu_path, turbine, f_p1):
           - largest_steady_power(turbine, 0.97 - h, p=lossy)) / (2 * h)
     assert abs(fd) > 0.05, "the power must depend on the speed"
     assert d == pytest.approx(fd, rel=1e-5)
+
+
+def test_droop_beyond_the_limit_holds_the_integrator(fmu_path):
+    """Grid speed 3 % low with R_p = 0.05 asks for 0.6 more opening than
+    there is: the vanes stay at g_max, the power is the largest steady power
+    there (P_avail), and with e = 0.03 - R_p*(g_max - g_0) > 0 the
+    anti-windup keeps u on the limit (sliding: x_i = g_max - k_p*e) instead of
+    winding up, so the vanes close at once when the speed comes back."""
+    params = dict(turbine_model=TURBINES["ieee"], penstock_model=RIGID, shaft_model=EXTERNAL,
+                  R_p=R_P, k_i=K_I)
+    names = ["g", "P_m", "P_avail", "x_i"]
+    with Plant(fmu_path, params, dict(P_g=0.5, omega_shaft=1.0), tolerance=1e-9) as p:
+        t, Y = p.run(names, 400.0, 0.5, {10: dict(omega_shaft=0.97)})
+        held = dict(zip(names, Y[-1]))
+        t, Y = p.run(names, 800.0, 0.5, {800: dict(omega_shaft=1.0)})
+    g_0 = opening_for("ieee", 0.5, 1.0)
+    e = 0.03 - R_P * (1.0 - g_0)
+    assert e > 0.0
+    assert held["g"] == pytest.approx(1.0, abs=1e-12)
+    assert held["P_m"] == pytest.approx(held["P_avail"], abs=1e-9)
+    assert held["P_m"] == pytest.approx(steady_power("ieee", 1.0, 0.97), abs=1e-6)
+    assert held["x_i"] == pytest.approx(1.0 - DEFAULTS["k_p"] * e, abs=1e-9)
+    g = Y[:, 0]
+    assert g[2] < 1.0 - 0.04, "the vanes must close at the rate limit at once"
+    assert g[-1] == pytest.approx(g_0, abs=1e-6)

@@ -597,3 +597,32 @@ def test_head_change_in_event_mode_is_a_step_of_the_tunnel_drive(make_model, vr,
     k = states.index("q_hr")
     assert dx1[k] - dx0[k] == pytest.approx(-0.1 / 4.34, rel=1e-12)
     assert [d for i, d in enumerate(dx1) if i != k] == [d for i, d in enumerate(dx0) if i != k]
+
+
+def test_cvode_agrees_with_co_simulation_on_the_droop_limit(fmu_path):
+    """The fixed-speed unit with droop (external shaft, R_p = 0.05) driven
+    beyond g_max by the grid speed 0.97 and back at 120 s: the governor
+    slides on the limit with the droop's e (state events of the solved loop)
+    in both interfaces. The samples at the two speed steps are left out:
+    there one interface reports the output before the step, the other after
+    (P_m and P_avail follow omega_shaft at once)."""
+    rows = [(0.0, 1.0), (5.0, 1.0), (5.0, 0.97), (120.0, 0.97), (120.0, 1.0), (200.0, 1.0)]
+    inp = np.array([(t, 0.5, 1.0, w) for t, w in rows],
+                   dtype=[("time", float), ("P_g", float), ("omega_ref", float),
+                          ("omega_shaft", float)])
+    start = dict(turbine_model=TURBINES["ieee"], penstock_model=RIGID, shaft_model=2,
+                 R_p=0.05, k_i=1.0)
+    names = ["g", "g_ref", "P_m", "x_i", "P_avail"]
+    common = dict(stop_time=200.0, output_interval=DT, input=inp, start_values=start,
+                  output=names, relative_tolerance=RTOL)
+    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", **common)
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
+    me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
+    me = me[np.abs(me["time"] / DT - np.round(me["time"] / DT)) < 1e-6]
+    assert len(me) == len(cs) and np.allclose(me["time"], cs["time"])
+    keep = np.ones(len(cs), bool)
+    keep[[round(5.0 / DT), round(120.0 / DT)]] = False
+    assert cs["g"][round(100.0 / DT)] == pytest.approx(1.0, abs=1e-9), "on the limit"
+    for k in names:
+        err = np.max(np.abs(me[k] - cs[k])[keep])
+        assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"

@@ -35,6 +35,12 @@ pub trait FmuModel: Clone + Send + Sized {
     const CAN_INTERPOLATE_INPUTS: bool = false;
     /// modelDescription's maxOutputDerivativeOrder (0 or 1 in this layer).
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 0;
+    /// Version of the serialized FMU state (the layer's frame and the
+    /// model's bytes), raised whenever their form changes, so that an older
+    /// state is refused, not misread (2: the model bytes may carry more of
+    /// the model's state; 3: VSHP's parameters opening_qs and rk4_step, and
+    /// a wave history read by another interpolation).
+    const STATE_VERSION: u32 = 3;
 
     /// Every variable at its start value: fmi2Instantiate and fmi2Reset.
     fn new() -> Self;

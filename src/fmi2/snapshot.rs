@@ -8,17 +8,11 @@ use super::model::FmuModel;
 use super::state_machine::State;
 
 const MAGIC: &[u8; 8] = b"VSHPSTAT";
-/// Raised whenever the form of the bytes changes (2: the model bytes may
-/// carry more of the model's state; 3: the parameters opening_qs and
-/// rk4_step, and a wave history read by another interpolation; 4: the
-/// parameter R_p and the droop's load reference g_0), so an older state is
-/// refused, not misread.
-const VERSION: u32 = 4;
 
 pub(super) fn serialize<M: FmuModel>(sim: &Sim<M>) -> Vec<u8> {
     let mut out = Vec::new();
     out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&VERSION.to_le_bytes());
+    out.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
     out.extend_from_slice(&(M::GUID.len() as u32).to_le_bytes());
     out.extend_from_slice(M::GUID.as_bytes());
     out.push(sim.state.code(sim.interface));
@@ -73,9 +67,10 @@ pub(super) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Sim<M>, String> {
     let (body, checksum) = bytes.split_at(bytes.len().saturating_sub(8).max(MAGIC.len()));
     let mut r = Reader(&body[MAGIC.len()..]);
     let version = r.u32()?;
-    if version != VERSION {
+    if version != M::STATE_VERSION {
         return Err(format!(
-            "format version {version}, this FMU reads version {VERSION}"
+            "format version {version}, this FMU reads version {}",
+            M::STATE_VERSION
         ));
     }
     if checksum.len() != 8 || fnv1a64(FNV_BASIS, body).to_le_bytes() != checksum {

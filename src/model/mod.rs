@@ -381,6 +381,8 @@ impl FmuModel for Hydro {
     const MODEL_EXCHANGE: bool = true;
     const DIRECTIONAL_DERIVATIVES: bool = true;
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
+    /// 4: the parameter R_p and the droop's load reference g_0.
+    const STATE_VERSION: u32 = 4;
 
     fn new() -> Self {
         let mut values = Values([0.0; N]);

@@ -159,3 +159,33 @@ def test_interleaved_instances_equal_sequential_runs(make_slave, vr, outputs):
             r.append(s.getReal(outputs))
         t += 0.01
     assert rows == expected
+
+
+def test_droop_load_reference_is_in_the_serialized_state(make_slave, vr, outputs):
+    """With R_p > 0 the governor's error reads g_0, the opening of the
+    initial equilibrium (0.5 here), which no parameter holds: a fresh
+    instance started elsewhere (P_g = 0.6) that restores a state saved after
+    a load step continues bit for bit only if g_0 came with the state."""
+    def droop_slave(name, P_g):
+        s = make_slave(name)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["R_p"], vr["P_g"]], [0.05, P_g])
+        s.exitInitializationMode()
+        return s
+
+    s = droop_slave("a", 0.5)
+    t, _ = s.run(0.0, 5.0, outputs)
+    s.setReal([vr["P_g"]], [0.7])
+    t, _ = s.run(t, 5.0, outputs)
+    state = s.getFMUstate()
+    data = s.serializeFMUstate(state)
+    _, first = s.run(t, 10.0, outputs)
+
+    fresh = droop_slave("b", 0.6)
+    restored = fresh.deSerializeFMUstate(data)
+    fresh.setFMUstate(restored)
+    _, again = fresh.run(t, 10.0, outputs)
+    assert again == first
+    s.freeFMUstate(state)
+    fresh.freeFMUstate(restored)

@@ -239,12 +239,13 @@ pub fn sliding_integrator(p: &GovernorParams, m: Windup, v: f64) -> Option<f64> 
 /// g_ref = clamp(u) (the limit itself while sliding); the integrator runs
 /// only in `Windup::Integrating`, and the servo is rate limited.
 ///
-/// The droop makes e depend on g_ref and so on u: with u_0 the PID sum
-/// without droop, u = u_0 - k_p*R_p*(g_ref - g_0), solved exactly. While
-/// unclamped g_ref = u = u_0 - (u_0 - g_0)*k_p*R_p/(1 + k_p*R_p); since u +
-/// k_p*R_p*clamp(u) increases with u, the solution is clamped exactly when
-/// that value is, so g_ref = clamp(it) and e, u follow from g_ref in every
-/// case. With R_p = 0 every step is the droop-free one, bit for bit.
+/// The droop makes e depend on g_ref, and g_ref on e through u: an
+/// algebraic loop, solved exactly. With u_0 the PID sum without droop and
+/// d = k_p*R_p, u = u_0 - d*(g_ref - g_0). Between the limits g_ref = u, so
+/// u = u_0 - (u_0 - g_0)*d/(1 + d); as u + d*clamp(u) increases with u, the
+/// loop's one solution is clamped exactly when that value lies beyond a
+/// limit: g_ref is that value clamped, and e and u follow from g_ref. With
+/// R_p = 0 every step is the droop-free one, bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub fn governor<R: Real>(
     p: &GovernorParams,

@@ -8,11 +8,20 @@ use super::system::{
 use super::turbine::{ieee, ieee_power};
 use super::waterway::steady_level;
 use super::{ShaftModel, TurbineModel};
-use crate::numerics::roots::brent;
+use crate::numerics::roots::{brent, maximise};
 
-/// Samples of the opening range used to bracket the root and find the
-/// largest reachable power.
+/// Samples of the opening range used to bracket the root and the largest
+/// reachable power.
 const SCAN: usize = 200;
+
+/// Width in g of the final bracket of the search for the largest power. A
+/// maximum on a limit is the limit itself; at an interior maximum the error
+/// in power is of the order of P_gg*G_TOL^2, far below 1e-12.
+const G_TOL: f64 = 1e-7;
+
+/// Step inwards from a limit that tells whether the power still rises
+/// towards it (its change, slope*1e-6, is far above rounding).
+const LIMIT_PROBE: f64 = 1e-6;
 
 /// Steady mechanical power and flow at opening g and speed omega.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,6 +92,62 @@ pub fn operating_speed(ode: &PlantOde) -> f64 {
     }
 }
 
+/// The largest steady power at speed `omega` with g in [g_min, g_max], and
+/// the opening that gives it: (g, P_m). The power curve may peak inside the
+/// range (friction losses grow with the flow) or on a limit.
+pub fn largest_power(ode: &PlantOde, omega: f64) -> (f64, f64) {
+    let gp = &ode.p.governor;
+    best_between(ode, omega, gp.g_min, gp.g_max, SCAN)
+}
+
+/// The largest steady power at `omega` near `g_near`, the opening of the
+/// largest power at a nearby speed (whose curve has the same shape): on a
+/// limit where the power still rises towards it, that limit; otherwise the
+/// maximum within one sample spacing of the full search from `g_near`. None
+/// if that maximum lies on an end of its bracket that is not a limit (it
+/// may lie beyond).
+pub fn largest_power_near(ode: &PlantOde, omega: f64, g_near: f64) -> Option<(f64, f64)> {
+    let gp = &ode.p.governor;
+    let (lo, hi) = (gp.g_min, gp.g_max);
+    let power = finite_power(ode, omega);
+    for (limit, inwards) in [(hi, -LIMIT_PROBE), (lo, LIMIT_PROBE)] {
+        if g_near == limit {
+            let P = power(limit);
+            if P >= power(limit + inwards) {
+                return Some((limit, P));
+            }
+        }
+    }
+    let width = (hi - lo) / SCAN as f64;
+    let (a, b) = ((g_near - width).max(lo), (g_near + width).min(hi));
+    let (g, P) = best_between(ode, omega, a, b, 2);
+    ((g != a || a == lo) && (g != b || b == hi)).then_some((g, P))
+}
+
+/// Steady power at (g, omega), -inf where it is not finite (for `maximise`).
+fn finite_power(ode: &PlantOde, omega: f64) -> impl Fn(f64) -> f64 + '_ {
+    move |g| {
+        let P = steady_point(ode, g, omega).P_m;
+        if P.is_finite() {
+            P
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+}
+
+/// The largest steady power at `omega` with g in [a, b]: the best of the
+/// `scan` + 1 samples refined by golden section, compared with both ends (a
+/// maximum on an end is the end itself, not a point within G_TOL of it).
+fn best_between(ode: &PlantOde, omega: f64, a: f64, b: f64, scan: usize) -> (f64, f64) {
+    let power = finite_power(ode, omega);
+    let found = maximise(&power, a, b, scan, G_TOL).unwrap_or(b);
+    [found, a, b]
+        .map(|g| (g, power(g)))
+        .into_iter()
+        .fold((b, f64::NEG_INFINITY), |m, c| if c.1 > m.1 { c } else { m })
+}
+
 /// Finds g0 with P_m(g0) = P_g at the operating speed; the smallest such
 /// opening if the power curve is not monotone.
 pub fn opening(ode: &PlantOde) -> Result<f64, String> {
@@ -92,7 +157,6 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
     let (lo, hi) = (gp.g_min, gp.g_max);
     let residual = |g: f64| steady_point(ode, g, omega).P_m - P_g;
     let at = |i: usize| lo + (hi - lo) * i as f64 / SCAN as f64;
-    let (mut best_g, mut best_P) = (lo, f64::NEG_INFINITY);
     let mut prev = (lo, residual(lo));
     if prev.1 == 0.0 {
         return Ok(lo);
@@ -100,9 +164,6 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
     for i in 0..=SCAN {
         let g = at(i);
         let r = residual(g);
-        if r + P_g > best_P {
-            (best_g, best_P) = (g, r + P_g);
-        }
         if i > 0 && prev.1 < 0.0 && r >= 0.0 {
             return brent(residual, prev.0, g, 0.0, 200)
                 .ok_or_else(|| format!("no converged equilibrium between g = {} and {g}", prev.0));
@@ -116,6 +177,7 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
              P_m = {P_min} at g = g_min = {lo}"
         ))
     } else {
+        let (best_g, best_P) = largest_power(ode, omega);
         Err(format!(
             "P_g = {P_g} cannot be reached at omega = {omega}: the largest steady power \
              there is P_m = {best_P} (at g = {best_g}, g_max = {hi})"

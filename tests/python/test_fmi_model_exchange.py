@@ -533,11 +533,12 @@ def s2_input():
 
 
 @pytest.mark.parametrize("turbine", TURBINES)
-@pytest.mark.parametrize("penstock", [RIGID, LUMPED_TANH], ids=["rigid", "lumped_tanh"])
-def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
-    start = {"turbine_model": TURBINES[turbine], "penstock_model": penstock}
+@pytest.mark.parametrize("penstock, R_p", [(RIGID, 0.0), (LUMPED_TANH, 0.0), (RIGID, 0.05)],
+                         ids=["rigid", "lumped_tanh", "rigid-droop"])
+def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock, R_p):
+    start = {"turbine_model": TURBINES[turbine], "penstock_model": penstock, "R_p": R_p}
     common = dict(stop_time=STOP, output_interval=DT, input=s2_input(), start_values=start,
-                  output=COMPARED, relative_tolerance=RTOL)
+                  output=COMPARED + ["P_avail"], relative_tolerance=RTOL)
     me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", **common)
     cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
     # ME records the input event at 5 s twice (before and after): keep the after.
@@ -550,9 +551,12 @@ def test_cvode_agrees_with_co_simulation(fmu_path, turbine, penstock):
     i5 = int(np.searchsorted(cs["time"], 5.0))
     assert np.ptp(cs["omega"][i5:]) > 1e-3, "the transient must be visible"
     assert abs(me["P_m"][i5 - 1] - 0.9) < 1e-6 and abs(me["omega"][i5 - 1] - 1.0) < 1e-9
-    for k in COMPARED:
+    for k in COMPARED + ["P_avail"]:
         err = np.max(np.abs(me[k] - cs[k]))
         assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"
+    if R_p:
+        # The droop holds the speed off the reference once the load is down.
+        assert abs(cs["omega"][-1] - 1.0) > 0.01
 
 
 def test_fixed_step_host_converges_to_co_simulation(fmu_path):
@@ -593,3 +597,32 @@ def test_head_change_in_event_mode_is_a_step_of_the_tunnel_drive(make_model, vr,
     k = states.index("q_hr")
     assert dx1[k] - dx0[k] == pytest.approx(-0.1 / 4.34, rel=1e-12)
     assert [d for i, d in enumerate(dx1) if i != k] == [d for i, d in enumerate(dx0) if i != k]
+
+
+def test_cvode_agrees_with_co_simulation_on_the_droop_limit(fmu_path):
+    """The fixed-speed unit with droop (external shaft, R_p = 0.05) driven
+    beyond g_max by the grid speed 0.97 and back at 120 s: the governor
+    slides on the limit with the droop's e (state events of the solved loop)
+    in both interfaces. The samples at the two speed steps are left out:
+    there one interface reports the output before the step, the other after
+    (P_m and P_avail follow omega_shaft at once)."""
+    rows = [(0.0, 1.0), (5.0, 1.0), (5.0, 0.97), (120.0, 0.97), (120.0, 1.0), (200.0, 1.0)]
+    inp = np.array([(t, 0.5, 1.0, w) for t, w in rows],
+                   dtype=[("time", float), ("P_g", float), ("omega_ref", float),
+                          ("omega_shaft", float)])
+    start = dict(turbine_model=TURBINES["ieee"], penstock_model=RIGID, shaft_model=2,
+                 R_p=0.05, k_i=1.0)
+    names = ["g", "g_ref", "P_m", "x_i", "P_avail"]
+    common = dict(stop_time=200.0, output_interval=DT, input=inp, start_values=start,
+                  output=names, relative_tolerance=RTOL)
+    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="CVode", **common)
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", **common)
+    me = me[np.r_[np.diff(me["time"]) > 1e-9, True]]
+    me = me[np.abs(me["time"] / DT - np.round(me["time"] / DT)) < 1e-6]
+    assert len(me) == len(cs) and np.allclose(me["time"], cs["time"])
+    keep = np.ones(len(cs), bool)
+    keep[[round(5.0 / DT), round(120.0 / DT)]] = False
+    assert cs["g"][round(100.0 / DT)] == pytest.approx(1.0, abs=1e-9), "on the limit"
+    for k in names:
+        err = np.max(np.abs(me[k] - cs[k])[keep])
+        assert err < TOLERANCE, f"{k}: max |ME - CS| = {err:.3g}"

@@ -36,8 +36,8 @@ const fn base_unit(name: &'static str, s: i32) -> UnitDef {
 const FMU: Fmu = Fmu {
     model_identifier: "Generator",
     description: "Converter of a variable speed unit: droop with dead band, virtual inertia, \
-power and ramp limits, a speed guard and the turbine's capability P_avail (a timed boost above \
-it); P_g follows the set-point through a first-order lag; \
+power and ramp limits, a speed guard down to the turbine's power P_turbine and the turbine's \
+capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; \
 per unit on the plant's bases",
     generation_tool: concat!("vshp-generator ", env!("CARGO_PKG_VERSION"), " build.rs"),
     units: &[base_unit("1", 0), base_unit("s", 1), base_unit("1/s", -1)],
@@ -60,16 +60,24 @@ const PAGE: Page = Page {
     body: "<p>For coupling with VSHP.fmu (internal shaft: VSHP owns the inertia) and a grid \
 model: connect <code>P_g</code> to VSHP's input <code>P_g</code>, VSHP's output <code>omega</code> \
 to <code>omega</code>, VSHP's output <code>P_avail</code> to <code>P_avail</code> (unconnected, \
-its default 1e3 bounds nothing), the grid frequency (pu) to <code>f_grid</code>; <code>P_e</code> \
+its default 1e3 bounds nothing), VSHP's output <code>P_m</code> to <code>P_turbine</code> \
+(unconnected, its default 0 lets the guard take the power down to zero), the grid frequency (pu) to <code>f_grid</code>; <code>P_e</code> \
 goes to the grid. <code>P_ref</code> plus droop is held at or below <code>max(P_avail, P_min)</code>, \
 except for a boost: when it exceeds that bound, the excess passes for <code>t_boost</code>, \
 then the excess allowed (<code>cap</code>) falls at <code>P_rate_back</code> to zero; a new boost \
-is granted once it has stayed at or below the bound for <code>t_boost</code>. All inputs accept \
+is granted once it has stayed at or below the bound for <code>t_boost</code>. Between \
+<code>omega_guard</code> and <code>omega_trip</code> the speed guard takes the upper limit from \
+<code>P_max</code> down to the turbine's power <code>P_floor</code>, not to zero: at \
+<code>omega_trip</code> the converter stops drawing on the shaft's kinetic energy, the shaft stops \
+decelerating from its side, and the unit keeps its base power. The guard wins over \
+<code>P_min</code> (below <code>omega_trip</code> it draws <code>P_floor</code> even if \
+<code>P_min</code> is higher); <code>omega_trip = 0</code> turns it off. All inputs accept \
 input derivatives. It can get, set and serialize its state.</p>\n\
 <pre>\nT_f * df_m/dt = f_grid - f_m\n\
 P_sust = min(P_ref + K_f*dz(1 - f_grid), max(P_avail, P_min) + cap)\n\
 P* = P_sust - 2*H_v*df_m/dt\n\
-P_lim = min(P_max, P_max*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1))\n\
+P_floor = clamp(P_turbine, 0, P_max)\n\
+P_lim = min(P_max, P_floor + (P_max - P_floor)*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1))\n\
 T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| &lt;= P_rate\n</pre>",
 };
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{a8d983e1-901f-2767-ee51-f7fa5d5023fe}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits, a speed guard and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{ee7d459b-2e8b-2aa7-9e3b-2a9976ca2d4e}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -37,16 +37,16 @@
     <ScalarVariable name="T_p" valueReference="4" description="Time constant of the converter&apos;s power control (first-order lag)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" min="0.0001" max="100.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_min" valueReference="5" description="Lower power limit (pu); the speed guard wins over it" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="P_min" valueReference="5" description="Lower power limit (pu); the speed guard wins over it (below omega_trip the converter draws P_turbine even if P_min is higher)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="P_max" valueReference="6" description="Converter power rating: upper power limit (pu of the plant&apos;s P_R)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="1.1"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_guard" valueReference="7" description="Speed guard: full power P_max at and above this speed (pu)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="omega_guard" valueReference="7" description="Speed guard: full power P_max at and above this speed, falling linearly to the turbine&apos;s P_turbine at omega_trip (pu)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="3.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_trip" valueReference="8" description="Speed guard: no power at and below this speed, linear up to omega_guard (pu; 0 = guard off)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="omega_trip" valueReference="8" description="Speed guard: at and below this speed the converter draws at most P_turbine (within [0, P_max]), so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="3.0" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="P_rate" valueReference="9" description="Ramp limit of the drawn power |dP_g/dt| (pu/s)" causality="parameter" variability="tunable" initial="exact">
@@ -82,7 +82,7 @@
     <ScalarVariable name="P_inertia" valueReference="19" description="Virtual inertia share -2*H_v*df_m/dt of the set-point (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_lim" valueReference="20" description="Present upper power limit min(P_max, P_guard(omega)) (pu)" causality="output" initial="calculated">
+    <ScalarVariable name="P_lim" valueReference="20" description="Present upper power limit min(P_max, P_guard(omega, P_turbine)) (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="f_m" valueReference="21" description="Filtered grid frequency (pu)" causality="output" initial="calculated">
@@ -105,6 +105,9 @@
     </ScalarVariable>
     <ScalarVariable name="boost_remaining" valueReference="27" description="Seconds of boost above P_avail the unit can still give (t_boost when armed, 0 after the hold)" causality="output" initial="calculated">
       <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_turbine" valueReference="28" description="The turbine&apos;s mechanical power (pu of P_R; connect to VSHP.P_m): the speed guard takes the power down to it, within [0, P_max], not to zero, so the shaft stops decelerating at omega_trip; the default 0 means unconnected (the guard down to zero)" causality="input">
+      <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -3,12 +3,16 @@
 //! ```text
 //! T_f * df_m/dt = f_grid - f_m
 //! P*  = P_ref + K_f*dz(1 - f_grid) - 2*H_v*df_m/dt
-//! P_lim = min(P_max, P_guard(omega)),  P_guard = P_max*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1)
+//! P_lim = min(P_max, P_guard(omega)),  P_floor = clamp(P_turbine, 0, P_max)
+//! P_guard = P_floor + (P_max - P_floor)*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1)
 //! T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| <= P_rate
 //! ```
 //!
-//! The guard is a protection, so it wins over `P_min`: below `omega_trip` the
-//! converter draws nothing. The dead band is continuous (the droop starts from
+//! The guard stops the converter drawing on the shaft's kinetic energy: it
+//! takes the power down towards the turbine's `P_turbine`, not to zero, so a
+//! slowing unit keeps its base power (unconnected, `P_turbine = 0`, it is the
+//! guard down to zero). It is a protection, so it wins over `P_min`: at and
+//! below `omega_trip` the converter draws `P_floor` even if `P_min` is above it. The dead band is continuous (the droop starts from
 //! zero at the band's edge), so the set-point never jumps with the frequency.
 //!
 //! The capability bound (docs/model.md §13, "Capability"): the sustained part
@@ -45,6 +49,7 @@ pub struct Inputs {
     pub P_ref: f64,
     pub omega: f64,
     pub P_avail: f64,
+    pub P_turbine: f64,
 }
 
 impl Inputs {
@@ -55,6 +60,7 @@ impl Inputs {
             P_ref: self.P_ref + rate.P_ref * dt,
             omega: self.omega + rate.omega * dt,
             P_avail: self.P_avail + rate.P_avail * dt,
+            P_turbine: self.P_turbine + rate.P_turbine * dt,
         }
     }
 }
@@ -116,13 +122,18 @@ impl Params {
     }
 
     /// Largest power the speed allows: full above `omega_guard`, falling
-    /// linearly to zero at `omega_trip`; `omega_trip = 0` turns it off.
-    pub fn p_guard(&self, omega: f64) -> f64 {
+    /// linearly to the floor, the turbine's power within `[0, P_max]`, at
+    /// `omega_trip`, where the shaft stops decelerating from the converter's
+    /// side; `omega_trip = 0` turns it off. With a floor of 0 this is
+    /// `P_max*s` bit for bit (`P_max - 0` and `0 + x` are exact).
+    pub fn p_guard(&self, u: &Inputs) -> f64 {
         if self.omega_trip == 0.0 {
             return self.P_max;
         }
-        let s = (omega - self.omega_trip) / (self.omega_guard - self.omega_trip);
-        self.P_max * s.clamp(0.0, 1.0)
+        let s = (u.omega - self.omega_trip) / (self.omega_guard - self.omega_trip);
+        // max/min, not clamp: no panic whatever the input.
+        let floor = u.P_turbine.max(0.0).min(self.P_max);
+        floor + (self.P_max - floor) * s.clamp(0.0, 1.0)
     }
 
     fn droop(&self, u: &Inputs) -> f64 {
@@ -150,7 +161,7 @@ impl Params {
         let p_inertia = -2.0 * self.H_v * df_m;
         let p_sust = (u.P_ref + p_droop).min(self.bound(u) + cap);
         let p_star = p_sust + p_inertia;
-        let p_lim = self.P_max.min(self.p_guard(u.omega));
+        let p_lim = self.P_max.min(self.p_guard(u));
         let p_target = p_star.max(self.P_min).min(p_lim);
         let dp_g = ((p_target - x[P_G]) / self.T_p).clamp(-self.P_rate, self.P_rate);
         Signals {
@@ -462,13 +473,23 @@ mod tests {
         }
     }
 
-    /// At nominal frequency and speed, the bound unconnected.
+    /// At nominal frequency and speed, the bound and the floor unconnected.
     fn at(p_ref: f64) -> Inputs {
         Inputs {
             f_grid: 1.0,
             P_ref: p_ref,
             omega: 1.0,
             P_avail: 1e3,
+            P_turbine: 0.0,
+        }
+    }
+
+    /// At speed `omega`, the turbine giving `p_turbine`.
+    fn turning(omega: f64, p_turbine: f64) -> Inputs {
+        Inputs {
+            omega,
+            P_turbine: p_turbine,
+            ..at(0.9)
         }
     }
 
@@ -559,19 +580,73 @@ mod tests {
             P_min: 0.1,
             ..defaults()
         };
-        assert_eq!(p.p_guard(0.95), 1.1);
-        assert!((p.p_guard(0.85) - 0.55).abs() < 1e-15);
-        assert_eq!(p.p_guard(0.7), 0.0);
-        let u = Inputs {
-            omega: 0.7,
-            ..at(0.9)
-        };
-        assert_eq!(p.equilibrium(&u, 0.0).0[P_G], 0.0);
+        assert_eq!(p.p_guard(&turning(0.95, 0.0)), 1.1);
+        assert!((p.p_guard(&turning(0.85, 0.0)) - 0.55).abs() < 1e-15);
+        assert_eq!(p.p_guard(&turning(0.7, 0.0)), 0.0);
+        assert_eq!(p.equilibrium(&turning(0.7, 0.0), 0.0).0[P_G], 0.0);
         let off = Params {
             omega_trip: 0.0,
             ..p
         };
-        assert_eq!(off.p_guard(0.3), 1.1);
+        assert_eq!(off.p_guard(&turning(0.3, 0.6)), 1.1);
+    }
+
+    /// The floor: P_max at omega_guard, the line from P_max to P_turbine in
+    /// between, P_turbine at and below omega_trip, where it wins over a
+    /// higher P_min (the guard is the protection).
+    #[test]
+    fn guard_falls_to_the_turbine_power_and_wins_over_p_min() {
+        let p = Params {
+            P_min: 0.8,
+            ..defaults()
+        };
+        assert_eq!(p.p_guard(&turning(0.9, 0.7)), 1.1);
+        // 0.7 + (1.1 - 0.7) * 0.25 = 0.8
+        assert!((p.p_guard(&turning(0.825, 0.7)) - 0.8).abs() < 1e-15);
+        assert!((p.p_guard(&turning(0.85, 0.7)) - 0.9).abs() < 1e-15);
+        for omega in [0.8, 0.75, 0.3] {
+            assert_eq!(p.p_guard(&turning(omega, 0.7)), 0.7, "{omega}");
+            // P_ref 0.5 is raised to P_min 0.8, then the guard takes it to 0.7.
+            let u = Inputs {
+                P_ref: 0.5,
+                ..turning(omega, 0.7)
+            };
+            let (x, _) = p.equilibrium(&u, 0.0);
+            assert_eq!(x[P_G], 0.7, "{omega}");
+        }
+    }
+
+    /// A floor outside [0, P_max] is clamped into it: the guard never asks
+    /// for more than the rating, nor for a negative power.
+    #[test]
+    fn the_floor_is_clamped_to_zero_and_p_max() {
+        let p = defaults();
+        assert_eq!(p.p_guard(&turning(0.8, 1.5)), 1.1);
+        assert_eq!(p.p_guard(&turning(0.85, 1.5)), 1.1);
+        assert_eq!(p.p_guard(&turning(0.8, -0.3)), 0.0);
+        assert_eq!(
+            p.p_guard(&turning(0.85, -0.3)),
+            p.p_guard(&turning(0.85, 0.0))
+        );
+    }
+
+    /// Unconnected (P_turbine = 0), the guard is P_max*s bit for bit, s on
+    /// a fine grid of speeds through the whole guard band and beyond.
+    #[test]
+    fn an_unconnected_floor_is_the_old_guard_bit_for_bit() {
+        for p_max in [1.1, 0.37, 3.0, 0.0] {
+            let p = Params {
+                P_max: p_max,
+                ..defaults()
+            };
+            for k in 0..=4000 {
+                let omega = 0.75 + 2e-5 * k as f64 + 1e-9 * (k % 7) as f64;
+                let s = (omega - p.omega_trip) / (p.omega_guard - p.omega_trip);
+                let old = p.P_max * s.clamp(0.0, 1.0);
+                let new = p.p_guard(&turning(omega, 0.0));
+                assert_eq!(new.to_bits(), old.to_bits(), "{p_max} {omega}");
+            }
+        }
     }
 
     #[test]

@@ -3,11 +3,11 @@
 //! shaft: VSHP owns the inertia) and a grid model.
 //!
 //! Inputs: grid frequency `f_grid`, set-point `P_ref`, turbine speed `omega`,
-//! the turbine's capability `P_avail`. The set-point gets a droop share on the
+//! the turbine's capability `P_avail` and mechanical power `P_turbine`. The set-point gets a droop share on the
 //! frequency deviation (with a dead band), bounded by `P_avail` except for a
 //! timed boost, and a virtual inertia share on the filtered frequency's
-//! derivative, is limited by the rating and by a speed guard that cuts the
-//! power as the turbine slows towards stall, and the drawn power `P_g` follows
+//! derivative, is limited by the rating and by a speed guard that takes the
+//! power down to the turbine's as the shaft slows towards `omega_trip`, and the drawn power `P_g` follows
 //! it through a rate-limited first-order lag; the grid receives `P_e = P_g`
 //! (lossless).
 //! The physics is in [`converter`]; every FMI rule is checked by the generic
@@ -32,8 +32,8 @@ const N: usize = VARIABLES.len();
 const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// The inputs, in the order of `rate`/`anchor`.
-const INPUTS: [u32; NU] = [F_GRID, P_REF, OMEGA, P_AVAIL];
-const NU: usize = 4;
+const INPUTS: [u32; NU] = [F_GRID, P_REF, OMEGA, P_AVAIL, P_TURBINE];
+const NU: usize = 5;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Converter {
@@ -94,6 +94,7 @@ impl Converter {
             P_ref: u(1) + self.p_step_at(t),
             omega: u(2),
             P_avail: u(3),
+            P_turbine: u(4),
         }
     }
 
@@ -103,6 +104,7 @@ impl Converter {
             P_ref: self.rate[1],
             omega: self.rate[2],
             P_avail: self.rate[3],
+            P_turbine: self.rate[4],
         }
     }
 

@@ -67,6 +67,7 @@ pub const P_RATE_BACK: u32 = 24;
 pub const P_AVAIL: u32 = 25;
 pub const P_SUST: u32 = 26;
 pub const BOOST_REMAINING: u32 = 27;
+pub const P_TURBINE: u32 = 28;
 
 pub const VARIABLES: &[VarDef] = &[
     real(
@@ -127,7 +128,8 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.0),
         (Some(-10.0), Some(10.0)),
         "1",
-        "Lower power limit (pu); the speed guard wins over it",
+        "Lower power limit (pu); the speed guard wins over it (below omega_trip the converter \
+         draws P_turbine even if P_min is higher)",
     ),
     real(
         "P_max",
@@ -147,7 +149,8 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.9),
         (Some(0.0), Some(3.0)),
         "1",
-        "Speed guard: full power P_max at and above this speed (pu)",
+        "Speed guard: full power P_max at and above this speed, falling linearly to the turbine's \
+         P_turbine at omega_trip (pu)",
     ),
     real(
         "omega_trip",
@@ -157,7 +160,8 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.8),
         (Some(0.0), Some(3.0)),
         "1",
-        "Speed guard: no power at and below this speed, linear up to omega_guard (pu; 0 = guard off)",
+        "Speed guard: at and below this speed the converter draws at most P_turbine (within [0, P_max]), \
+         so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off)",
     ),
     real(
         "P_rate",
@@ -277,7 +281,7 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Present upper power limit min(P_max, P_guard(omega)) (pu)",
+        "Present upper power limit min(P_max, P_guard(omega, P_turbine)) (pu)",
     ),
     real(
         "f_m",
@@ -351,5 +355,18 @@ pub const VARIABLES: &[VarDef] = &[
         (None, None),
         "s",
         "Seconds of boost above P_avail the unit can still give (t_boost when armed, 0 after the hold)",
+    ),
+    // The speed guard's floor, appended likewise.
+    real(
+        "P_turbine",
+        P_TURBINE,
+        Input,
+        Continuous,
+        Some(0.0),
+        (Some(-10.0), Some(10.0)),
+        "1",
+        "The turbine's mechanical power (pu of P_R; connect to VSHP.P_m): the speed guard takes the \
+         power down to it, within [0, P_max], not to zero, so the shaft stops decelerating at \
+         omega_trip; the default 0 means unconnected (the guard down to zero)",
     ),
 ];

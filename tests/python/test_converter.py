@@ -1,7 +1,8 @@
 """Generator.fmu as the unit's converter (docs/model.md §13), alone through
 FMPy, against numbers worked out here from the control law: droop share,
 virtual inertia on a frequency ramp, the speed guard's formula, the
-capability bound and its boost, refusals."""
+capability bound and its boost, refusals; and the speed guard's floor with
+VSHP.fmu turning the shaft."""
 
 import math
 import sys
@@ -54,11 +55,11 @@ def run(c, seconds):
         c.step(DT)
 
 
-def test_validates_with_the_four_inputs():
+def test_validates_with_the_five_inputs():
     assert validate_fmu(str(cc.GENERATOR)) == []
     md = read_model_description(str(cc.GENERATOR))
     inputs = sorted(v.name for v in md.modelVariables if v.causality == "input")
-    assert inputs == ["P_avail", "P_ref", "f_grid", "omega"]
+    assert inputs == ["P_avail", "P_ref", "P_turbine", "f_grid", "omega"]
     assert md.coSimulation.modelIdentifier == "Generator"
     assert md.coSimulation.canInterpolateInputs
 
@@ -92,12 +93,15 @@ def test_virtual_inertia_is_minus_2_h_v_df_dt_on_a_ramp(converter, H_v, rate):
     assert P_g == pytest.approx(0.5 + expected, abs=1e-8)
 
 
+@pytest.mark.parametrize("P_turbine", [0.0, 0.6, 1.5, -0.2])
 @pytest.mark.parametrize("omega", [0.95, 0.9, 0.88, 0.85, 0.81, 0.8, 0.7])
-def test_speed_guard_follows_its_formula(converter, omega):
-    c = converter({"P_ref": 1.0, "omega": 1.0})
+def test_speed_guard_follows_its_formula(converter, omega, P_turbine):
+    """From P_max at omega_guard down to the floor clamp(P_turbine, 0, P_max)."""
+    c = converter({"P_ref": 1.0, "omega": 1.0, "P_turbine": P_turbine})
     c.set("omega", omega)
     run(c, 3.0)
-    guard = 1.1 * min(max((omega - 0.8) / (0.9 - 0.8), 0.0), 1.0)
+    floor = min(max(P_turbine, 0.0), 1.1)
+    guard = floor + (1.1 - floor) * min(max((omega - 0.8) / (0.9 - 0.8), 0.0), 1.0)
     P_lim, P_g = c.get("P_lim", "P_g")
     assert P_lim == pytest.approx(guard, abs=1e-12)
     assert P_g == pytest.approx(min(1.0, guard), abs=1e-9)
@@ -143,6 +147,7 @@ def refused(c, call, *words):
     ("t_boost", 601.0, ["t_boost", "601", "600"]),
     ("P_rate_back", 0.0, ["P_rate_back", "0", "100"]),
     ("P_avail", float("inf"), ["P_avail", "inf"]),
+    ("P_turbine", float("nan"), ["P_turbine", "NaN", "-10", "10"]),
 ])
 def test_bad_values_between_steps_are_refused_and_change_nothing(converter, name, value, words):
     c = converter({"P_ref": 0.7})
@@ -368,3 +373,74 @@ def test_state_restore_in_the_hold_continues_bit_for_bit_across_its_end(converte
     assert c.get("boost_remaining") == pytest.approx([0.5], abs=1e-12)
     run(c, 0.8)
     assert c.get(*names) == first
+
+
+# The speed guard's floor (docs/model.md §13, "Speed guard"): the converter on
+# VSHP.fmu's internal shaft (T_a = 20 s), Jacobi-coupled every 20 ms as in
+# coupling_common.fmu_pair, through a grid frequency step of -0.5 Hz of 60 at
+# 1 s: the droop (K_f = 100) asks 0.9 + 0.83 and P_max = 1.1 passes, more than
+# the turbine gives, so the shaft slows into the guard (0.9 / 0.8).
+
+F_STEP, T_STEP, T_END = 1.0 - 0.5 / 60.0, 1.0, 120.0
+GUARD = {"K_f": 100.0, "P_ref": 0.9, "omega_guard": 0.9, "omega_trip": 0.8, "P_max": 1.1}
+
+
+def guard_on_the_shaft(connected):
+    """(t, omega, P_m, P_g, P_lim) every step; `connected`: VSHP's P_m (with
+    its output derivative) to P_turbine at every communication point."""
+    plant = cc.Plant(cc.FMU, "vshp", {"shaft_model": 1, "P_g": 0.9}, tolerance=1e-8)
+    omega, P_m = plant.get("omega", "P_m")
+    gen = cc.Plant(cc.GENERATOR, "converter",
+                   {**GUARD, "omega": omega, **({"P_turbine": P_m} if connected else {})},
+                   tolerance=1e-8)
+    try:
+        P_g, P_lim = gen.get("P_g", "P_lim")
+        rows = [(0.0, omega, P_m, P_g, P_lim)]
+        for k in range(round(T_END / DT)):
+            if k == round(T_STEP / DT):
+                gen.set("f_grid", F_STEP)
+            gen.set("omega", omega)
+            if connected:
+                gen.set("P_turbine", P_m)
+                gen.set_rate("P_turbine", plant.rate("P_m")[0])
+            plant.set("P_g", P_g)
+            plant.step(DT)
+            gen.step(DT)
+            omega, P_m = plant.get("omega", "P_m")
+            P_g, P_lim = gen.get("P_g", "P_lim")
+            rows.append((plant.t, omega, P_m, P_g, P_lim))
+    finally:
+        plant.close()
+        gen.close()
+    return np.array(rows)
+
+
+def test_guard_with_the_turbine_power_stops_the_shaft_at_omega_trip():
+    """Connected, the guard's floor is the turbine's power: the speed falls
+    towards omega_trip and does not pass it (0.80067 at 120 s), and once the
+    guard acts (omega < omega_guard) P_g stays above P_m less 1e-3 (seen:
+    always above, by 4.9e-4 at the least, at the end: the excess
+    (P_max - P_m)*s tends to 0 with s). Both could fail if P_m fell faster
+    than P_g follows it (the lag T_p = 0.1 s, 1 pu/s, the 20 ms Jacobi delay
+    on P_turbine): P_g above P_m at omega_trip would slow the shaft below it,
+    and a P_g that lags a rising P_m sits below it by more than the margin.
+    Unconnected, the old guard: the speed settles where P_max*s = P_m
+    (0.894 at P_m 1.038), the unit never reaching omega_trip, after P_g
+    dipped 0.011 below P_m while the speed fell into the band."""
+    with_floor = guard_on_the_shaft(connected=True)
+    t, omega, P_m, P_g, P_lim = with_floor.T
+    guarded = omega < 0.9
+    assert guarded[-1] and 0.8 < omega[-1] < 0.802
+    assert omega.min() > 0.8
+    assert np.min(P_g[guarded] - P_m[guarded]) > -1e-3
+    old = guard_on_the_shaft(connected=False)
+    t, omega0, P_m0, P_g0, P_lim0 = old.T
+    assert omega0.min() > 0.88
+    assert omega0[-1] == pytest.approx(0.8 + 0.1 * P_m0[-1] / 1.1, abs=1e-4)
+    assert np.min(P_g0 - P_m0) < -0.005
+    print(f"floor: omega min {omega.min():.5f} end {omega[-1]:.5f}, "
+          f"min(P_g - P_m) guarded {np.min(P_g[guarded] - P_m[guarded]):.2e}, "
+          f"P_g end {P_g[-1]:.4f} P_m end {P_m[-1]:.4f}; "
+          f"old: omega min {omega0.min():.5f} end {omega0[-1]:.5f}, "
+          f"min(P_g - P_m) {np.min(P_g0 - P_m0):.4f} at {t[np.argmin(P_g0 - P_m0)]:.2f} s, "
+          f"P_g end {P_g0[-1]:.4f} P_m end {P_m0[-1]:.4f}")

@@ -150,26 +150,48 @@ def test_capability_search_brackets_the_largest_step(fmu_path):
     assert not capability.step_response(1, 20.0, 0.6, r["fails_at"], fmu_path)["held"]
 
 
-def test_capability_bound_keeps_the_unit_above_the_guard(fmu_path):
-    """The converter asked for more than the turbine can give (a 1 % droop and a
-    0.5 Hz dip at P0 0.9): with VSHP's P_avail connected the unit stays above the speed
-    guard; unconnected, the same command drives it below the guard."""
-    omega_min = {}
-    for connected in (True, False):
-        cfg = UnitConfig(p0=0.9, converter={"K_f": 100.0, "H_v": 0.0, "omega_trip": 0.0},
-                         plant={"T_a": 20.0}, capability=connected)
-        with Unit(cfg) as unit:
-            dt, w = 0.02, []
-            for k in range(round(60.0 / dt)):
-                f = 1.0 - (0.5 / 60.0 if k * dt >= 1.0 else 0.0)
-                if not unit.step_converter(k * dt, dt, f):
-                    break
-                if not unit.step_plant(k * dt, dt, float(unit.converter.get(["P_g"])[0])):
-                    break
-                w.append(unit.outputs()["omega"])
-            omega_min[connected] = min(w)
-    assert omega_min[True] > master.OMEGA_GUARD, omega_min
-    assert omega_min[False] < master.OMEGA_GUARD, omega_min
+def _unit_alone(p0, converter, capability, df_hz=0.5, t_end=60.0, T_a=20.0):
+    """Converter + VSHP without a grid: a frequency dip of `df_hz` at 1 s, the shaft
+    drawing the converter's P_g. (omega trace, P_g at the end, P_avail at the end,
+    stopped)."""
+    cfg = UnitConfig(p0=p0, converter=converter, plant={"T_a": T_a}, capability=capability)
+    with Unit(cfg) as unit:
+        dt, w = 0.02, []
+        for k in range(round(t_end / dt)):
+            f = 1.0 - (df_hz / 60.0 if k * dt >= 1.0 else 0.0)
+            if not unit.step_converter(k * dt, dt, f):
+                break
+            if not unit.step_plant(k * dt, dt, float(unit.converter.get(["P_g"])[0])):
+                break
+            w.append(unit.outputs()["omega"])
+        out = unit.outputs()
+        return np.array(w), out["P_g"], out["P_avail"], unit.stop is not None
+
+
+def test_a_step_within_capability_keeps_the_unit_above_the_guard(fmu_path):
+    """The droop asks for 90 % of the largest step the unit alone holds above the guard
+    (capability search): with P_avail and P_m connected, the speed stays above it."""
+    dp = capability.largest_step(1, 20.0, 0.6, fmu_path)["dp_max"]
+    k_f = 0.9 * dp / (0.5 / 60.0)
+    w, _, _, stopped = _unit_alone(0.6, {"K_f": k_f, "H_v": 0.0}, True)
+    assert not stopped and w.min() > master.OMEGA_GUARD, (dp, w.min())
+    # The unit really used its margin: the speed came within 0.05 of the guard.
+    assert w.min() < master.OMEGA_GUARD + 0.05, w.min()
+
+
+def test_capability_bound_keeps_an_overloaded_unit_running(fmu_path):
+    """A 1 % droop and a 0.5 Hz dip at P0 0.9 ask for far more than the turbine has:
+    with VSHP's P_avail and P_m connected, the converter comes back to P_avail after the
+    boost and the speed stops above the guard's trip speed (bounded by what the turbine
+    gives at the speed it fell to, it holds that speed); unconnected, with the guard
+    off, the same command drives the speed down towards the stall."""
+    conv = {"K_f": 100.0, "H_v": 0.0}
+    w, p_g, p_avail, stopped = _unit_alone(0.9, conv, True)
+    assert not stopped and w.min() > 0.8, w.min()
+    assert p_g <= p_avail + 1e-6, (p_g, p_avail)
+    assert abs(w[-1] - w[-250]) < 1e-3, (w[-250], w[-1])
+    w, _, _, _ = _unit_alone(0.9, {**conv, "omega_trip": 0.0}, False)
+    assert w.min() < 0.5, w.min()
 
 
 def test_rocof_is_the_steepest_half_second_slope():

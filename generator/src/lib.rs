@@ -454,4 +454,22 @@ mod tests {
         assert!((c.get_real(P_G).unwrap() - 0.54).abs() < 1e-8);
         assert!((c.get_real(F_GRID).unwrap() - 0.99).abs() < 1e-12);
     }
+
+    /// Below omega_trip the limit is the turbine's power on its ramp: 0.5 +
+    /// 0.1*2 = 0.7 at 2 s, P_g behind it by the lag's 0.1 s * 0.1 pu/s.
+    #[test]
+    fn the_guard_follows_a_ramp_of_p_turbine_below_omega_trip() {
+        let mut c = Converter::new();
+        c.set_real(P_REF, 0.9, Phase::Setup).unwrap();
+        c.set_real(OMEGA, 0.7, Phase::Setup).unwrap();
+        c.set_real(P_TURBINE, 0.5, Phase::Setup).unwrap();
+        c.setup_experiment(Some(1e-10), 0.0);
+        c.exit_initialization(&mut |_| {}).unwrap();
+        assert_eq!(c.get_real(P_G).unwrap(), 0.5);
+        c.set_input_derivative(P_TURBINE, 0.1, Phase::Stepping)
+            .unwrap();
+        stepped(&mut c, 2.0);
+        assert!((c.get_real(P_LIM).unwrap() - 0.7).abs() < 1e-12);
+        assert!((c.get_real(P_G).unwrap() - 0.69).abs() < 1e-8);
+    }
 }

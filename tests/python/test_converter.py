@@ -386,16 +386,16 @@ GUARD = {"K_f": 100.0, "P_ref": 0.9, "omega_guard": 0.9, "omega_trip": 0.8, "P_m
 
 
 def guard_on_the_shaft(connected):
-    """(t, omega, P_m, P_g, P_lim) every step; `connected`: VSHP's P_m (with
-    its output derivative) to P_turbine at every communication point."""
+    """(omega, P_m, P_g) every step; `connected`: VSHP's P_m (with its output
+    derivative) to P_turbine at every communication point."""
     plant = cc.Plant(cc.FMU, "vshp", {"shaft_model": 1, "P_g": 0.9}, tolerance=1e-8)
     omega, P_m = plant.get("omega", "P_m")
     gen = cc.Plant(cc.GENERATOR, "converter",
                    {**GUARD, "omega": omega, **({"P_turbine": P_m} if connected else {})},
                    tolerance=1e-8)
     try:
-        P_g, P_lim = gen.get("P_g", "P_lim")
-        rows = [(0.0, omega, P_m, P_g, P_lim)]
+        P_g, = gen.get("P_g")
+        rows = [(omega, P_m, P_g)]
         for k in range(round(T_END / DT)):
             if k == round(T_STEP / DT):
                 gen.set("f_grid", F_STEP)
@@ -407,12 +407,12 @@ def guard_on_the_shaft(connected):
             plant.step(DT)
             gen.step(DT)
             omega, P_m = plant.get("omega", "P_m")
-            P_g, P_lim = gen.get("P_g", "P_lim")
-            rows.append((plant.t, omega, P_m, P_g, P_lim))
+            P_g, = gen.get("P_g")
+            rows.append((omega, P_m, P_g))
     finally:
         plant.close()
         gen.close()
-    return np.array(rows)
+    return np.array(rows).T
 
 
 def test_guard_with_the_turbine_power_stops_the_shaft_at_omega_trip():
@@ -425,22 +425,18 @@ def test_guard_with_the_turbine_power_stops_the_shaft_at_omega_trip():
     on P_turbine): P_g above P_m at omega_trip would slow the shaft below it,
     and a P_g that lags a rising P_m sits below it by more than the margin.
     Unconnected, the old guard: the speed settles where P_max*s = P_m
-    (0.894 at P_m 1.038), the unit never reaching omega_trip, after P_g
+    (0.894 at P_m 1.038, to 6e-10 at 120 s), the unit never reaching omega_trip, after P_g
     dipped 0.011 below P_m while the speed fell into the band."""
-    with_floor = guard_on_the_shaft(connected=True)
-    t, omega, P_m, P_g, P_lim = with_floor.T
+    omega, P_m, P_g = guard_on_the_shaft(connected=True)
     guarded = omega < 0.9
-    assert guarded[-1] and 0.8 < omega[-1] < 0.802
-    assert omega.min() > 0.8
-    assert np.min(P_g[guarded] - P_m[guarded]) > -1e-3
-    old = guard_on_the_shaft(connected=False)
-    t, omega0, P_m0, P_g0, P_lim0 = old.T
-    assert omega0.min() > 0.88
-    assert omega0[-1] == pytest.approx(0.8 + 0.1 * P_m0[-1] / 1.1, abs=1e-4)
-    assert np.min(P_g0 - P_m0) < -0.005
-    print(f"floor: omega min {omega.min():.5f} end {omega[-1]:.5f}, "
-          f"min(P_g - P_m) guarded {np.min(P_g[guarded] - P_m[guarded]):.2e}, "
-          f"P_g end {P_g[-1]:.4f} P_m end {P_m[-1]:.4f}; "
-          f"old: omega min {omega0.min():.5f} end {omega0[-1]:.5f}, "
-          f"min(P_g - P_m) {np.min(P_g0 - P_m0):.4f} at {t[np.argmin(P_g0 - P_m0)]:.2f} s, "
-          f"P_g end {P_g0[-1]:.4f} P_m end {P_m0[-1]:.4f}")
+    excess = np.min(P_g[guarded] - P_m[guarded])
+    seen = f"omega min {omega.min()}, end {omega[-1]}, min(P_g - P_m) guarded {excess}"
+    assert guarded[-1] and 0.8 < omega[-1] < 0.802, seen
+    assert omega.min() > 0.8, seen
+    assert excess > -1e-3, seen
+    omega, P_m, P_g = guard_on_the_shaft(connected=False)
+    seen = (f"omega min {omega.min()}, end {omega[-1]}, P_m end {P_m[-1]}, "
+            f"min(P_g - P_m) {np.min(P_g - P_m)}")
+    assert omega.min() > 0.88, seen
+    assert omega[-1] == pytest.approx(0.8 + 0.1 * P_m[-1] / 1.1, abs=1e-6), seen
+    assert np.min(P_g - P_m) < -0.005, seen

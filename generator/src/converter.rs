@@ -12,8 +12,9 @@
 //! takes the power down towards the turbine's `P_turbine`, not to zero, so a
 //! slowing unit keeps its base power (unconnected, `P_turbine = 0`, it is the
 //! guard down to zero). It is a protection, so it wins over `P_min`: at and
-//! below `omega_trip` the converter draws `P_floor` even if `P_min` is above it. The dead band is continuous (the droop starts from
-//! zero at the band's edge), so the set-point never jumps with the frequency.
+//! below `omega_trip` the converter draws `P_floor` even if `P_min` is above
+//! it. The dead band is continuous (the droop starts from zero at the band's
+//! edge), so the set-point never jumps with the frequency.
 //!
 //! The capability bound (docs/model.md §13, "Capability"): the sustained part
 //! `S = P_ref + K_f*dz(1 - f_grid)` is bounded by `B = max(P_avail, P_min)`

@@ -8,12 +8,10 @@ difference; exits 1 if any output is not the same bits.
     .venv/bin/python scripts/compare_converter_fmus.py OLD.fmu NEW.fmu
 """
 
-import argparse
 import sys
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmu_compare import builds_from_command_line, simulate
 
 DT, T_END = 0.01, 30.0
 
@@ -36,39 +34,13 @@ EVENTS = {
 
 
 def run(unzipdir, md, names, start, events):
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="cmp")
-    s.instantiate()
-    s.setupExperiment(tolerance=1e-8, startTime=0.0)
-    s.enterInitializationMode()
-    s.setReal([vr[k] for k in start], list(start.values()))
-    s.exitInitializationMode()
-    vrs = [vr[n] for n in names]
-    rows = [s.getReal(vrs)]
-    for k in range(round(T_END / DT)):
-        for t, kind, name, value in events:
-            if round(t / DT) == k:
-                if kind == "set":
-                    s.setReal([vr[name]], [value])
-                else:
-                    s.setRealInputDerivatives([vr[name]], [1], [value])
-        s.doStep(k * DT, DT)
-        rows.append(s.getReal(vrs))
-    s.terminate()
-    s.freeInstance()
-    return np.array(rows)
+    return simulate(unzipdir, md, names, DT, T_END, reals=start, tolerance=1e-8,
+                    events=[(round(t / DT), kind, name, value)
+                            for t, kind, name, value in events])
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("old")
-    ap.add_argument("new")
-    a = ap.parse_args()
-    mds = [read_model_description(p) for p in (a.old, a.new)]
-    dirs = [extract(p) for p in (a.old, a.new)]
-    outs = [{v.name for v in md.modelVariables if v.causality == "output"} for md in mds]
-    names = sorted(outs[0] & outs[1])
+    mds, dirs, names = builds_from_command_line(__doc__.splitlines()[0])
     worst, identical = 0.0, True
     for label, (start, events) in EVENTS.items():
         y = [run(d, md, names, start, events) for d, md in zip(dirs, mds)]

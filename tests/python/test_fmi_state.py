@@ -34,22 +34,26 @@ def test_get_set_state_round_trip(make_slave, vr, outputs):
     s.freeFMUstate(state)
 
 
-def test_serialized_state_into_a_fresh_instance(make_slave, vr, outputs):
-    s = started(make_slave, vr, "a")
+def _continues_in_a_fresh_instance(s, fresh, vr, outputs, P_g):
+    """5 s, a step of P_g, 5 s, the state serialized; the next 10 s of `s` and of
+    `fresh` restored from those bytes must be the same bits."""
     t, _ = s.run(0.0, 5.0, outputs)
-    s.setReal([vr["P_g"]], [0.9])
+    s.setReal([vr["P_g"]], [P_g])
     t, _ = s.run(t, 5.0, outputs)
     state = s.getFMUstate()
     data = s.serializeFMUstate(state)
     _, first = s.run(t, 10.0, outputs)
-
-    fresh = make_slave("b")
     restored = fresh.deSerializeFMUstate(data)
     fresh.setFMUstate(restored)
     _, again = fresh.run(t, 10.0, outputs)
     assert again == first
     s.freeFMUstate(state)
     fresh.freeFMUstate(restored)
+
+
+def test_serialized_state_into_a_fresh_instance(make_slave, vr, outputs):
+    _continues_in_a_fresh_instance(started(make_slave, vr, "a"), make_slave("b"), vr,
+                                   outputs, 0.9)
 
 
 def test_long_steps_continue_bit_for_bit_after_restore(make_slave, vr, outputs):
@@ -174,18 +178,5 @@ def test_droop_load_reference_is_in_the_serialized_state(make_slave, vr, outputs
         s.exitInitializationMode()
         return s
 
-    s = droop_slave("a", 0.5)
-    t, _ = s.run(0.0, 5.0, outputs)
-    s.setReal([vr["P_g"]], [0.7])
-    t, _ = s.run(t, 5.0, outputs)
-    state = s.getFMUstate()
-    data = s.serializeFMUstate(state)
-    _, first = s.run(t, 10.0, outputs)
-
-    fresh = droop_slave("b", 0.6)
-    restored = fresh.deSerializeFMUstate(data)
-    fresh.setFMUstate(restored)
-    _, again = fresh.run(t, 10.0, outputs)
-    assert again == first
-    s.freeFMUstate(state)
-    fresh.freeFMUstate(restored)
+    _continues_in_a_fresh_instance(droop_slave("a", 0.5), droop_slave("b", 0.6), vr,
+                                   outputs, 0.7)

@@ -21,7 +21,8 @@ def main(argv=None):
                    help="the representative subset CI runs instead of the full study")
     s.add_argument("--jobs", type=int, default=None, help="runs at a time (default: cores)")
     s.add_argument("--no-helics", action="store_true")
-    w = sub.add_parser("report", help="figures and doc again from a study's results")
+    w = sub.add_parser("report", help="summary, figures and doc again from a study's "
+                       "trajectories and checks")
     w.add_argument("--out", default="results/grid")
     w.add_argument("--figures", default="docs/figures/grid")
     w.add_argument("--doc", default="docs/grid-study.md")
@@ -38,7 +39,8 @@ def main(argv=None):
 
     if args.cmd == "report":
         results, h_eff, c, cap = study.load(args.out)
-        report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures)
+        rows = study.write_summary(args.out, results, h_eff)
+        report.write_all(results, rows, c, cap, args.doc, args.figures)
         return
     missing = missing_fmus()
     if missing:

@@ -66,8 +66,7 @@ def _mark_nadir(ax, r, style):
     ax.plot(d["t"][k], fz[k], "o", ms=5, color=style["color"], zorder=5)
     m = r.metrics()
     if m["second_dip_hz"] is not None:
-        t2 = m["t_second_dip_s"] + r.t_event
-        ax.plot(t2, m["second_dip_hz"], "v", ms=6, color=style["color"], zorder=5)
+        ax.plot(m["t_second_dip_s"], m["second_dip_hz"], "v", ms=6, color=style["color"], zorder=5)
 
 
 def _mark_stall(axes, r, style):
@@ -270,7 +269,7 @@ def sweep_figure(rows, path):
 # --- The page --------------------------------------------------------------------
 
 def _metrics_table(rows, label_of):
-    head = ("| unit | nadir (Hz) | t nadir (s) | RoCoF (Hz/s) | f at 30 s (Hz) | settling (s) "
+    head = ("| unit | nadir (Hz) | at t (s) | RoCoF (Hz/s) | f at 30 s (Hz) | settling (s) "
             "| second dip (Hz) | energy 0-10 s (pu·s) | energy 0-30 s (pu·s) | ω min | "
             "to guard (s) | H_eff (s) | stalled |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     body = ""

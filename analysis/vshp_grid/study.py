@@ -149,10 +149,18 @@ def summary(results, h_eff) -> list[dict]:
         row["H_v_s"] = (master.converter_setup(r.spec.support, r.spec.T_a)[0].get("H_v")
                         if r.spec.unit == "vshp" else None)
         if r.spec.unit == "vshp" and not r.stalled:
-            row["energy_residual_relative"] = checks.energy_balance(r)["relative"]
+            e = checks.energy_balance(r)
+            row["energy_residual_pu_s"] = e["max_residual_pu_s"]
+            row["energy_residual_relative"] = e["relative"]
         if r.stalled:
             row["stop_message"] = r.stop_message
         rows.append(row)
+    return rows
+
+
+def write_summary(out, results, h_eff):
+    rows = summary(results, h_eff)
+    (pathlib.Path(out) / "summary.json").write_text(json.dumps(rows, indent=1))
     return rows
 
 
@@ -161,7 +169,7 @@ def write(out, results, h_eff, c, cap):
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob("*.csv"):
         old.unlink()
-    (out / "summary.json").write_text(json.dumps(summary(results, h_eff), indent=1))
+    write_summary(out, results, h_eff)
     (out / "checks.json").write_text(json.dumps(c, indent=1))
     (out / "capability.json").write_text(json.dumps(cap, indent=1))
     (out / "specs.json").write_text(json.dumps({k: asdict(r.spec) for k, r in results.items()},

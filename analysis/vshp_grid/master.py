@@ -20,14 +20,16 @@ sides reached, the unit's power is zero (the unit trips) and the grid runs on.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
+from fmpy.fmi1 import FMICallException
+
+from vshp_analysis.fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
 
 from . import baseline
 from .grid import F_N, Converter, Event, Grid, Machine
-from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Unit, UnitConfig
-from vshp_analysis.fmu import CoSimulation
+from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit, UnitConfig
 
 DT = 0.02
 T_END = 120.0
@@ -267,8 +269,12 @@ def _run_b1(spec: Spec):
             plant.fmu.setRealInputDerivatives(vr_w, [1], [(w1 - w0) / dt])
             try:
                 plant.fmu.doStep(t, dt)
-            except Exception as e:  # a discard or error of the plant ends the unit
-                stop = _b1_stop(plant, e)
+            except FMICallException as e:
+                if e.status != FMI2_DISCARD:
+                    raise RuntimeError(f"VSHP (B1): fmi2DoStep returned {e.status} at t = "
+                                       f"{t}: {plant.fmu.log_text()}") from e
+                stop = Stop("VSHP", float(plant.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)),
+                            plant.fmu.log_text())
                 k += 1
                 break
             w0 = w1
@@ -281,15 +287,6 @@ def _run_b1(spec: Spec):
         rec.add(k * dt, grid.sample(), {})
         _grid_only(grid, rec, k, n, dt)
     return rec, stop, {"grid_s": t_grid, "unit_s": t_unit}
-
-
-def _b1_stop(plant, e):
-    from vshp_analysis.fmu import FMI2_LAST_SUCCESSFUL_TIME
-
-    from .unit import Stop
-
-    last = plant.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
-    return Stop("VSHP", float(last), plant.fmu.log_text() or str(e))
 
 
 def rocof(t, f, t_event, window=0.5):
@@ -411,6 +408,3 @@ def metrics(r: Result) -> dict:
         row[f"{q}_max"] = float(y[ok].max()) if ok.any() else None
     return row
 
-
-def with_dt(spec: Spec, dt: float) -> Spec:
-    return replace(spec, dt=dt)

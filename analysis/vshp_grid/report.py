@@ -8,7 +8,7 @@ import pathlib
 
 import numpy as np
 
-from vshp_analysis.plots import figure, legend_below, save, style_axes
+from vshp_analysis.plots import figure, save, style_axes
 
 from . import baseline, conclusions, master, study
 from .conclusions import H_EFF_SHARE, NADIR_TOL_HZ, OMEGA_TOL, T_GUARD_TOL_S
@@ -59,6 +59,16 @@ def _core_result(results, unit, event, support=None, turbine_model=1, T_a=master
 
 # --- Figures -----------------------------------------------------------------------
 
+def _legend(fig, ncol, **kw):
+    """One legend under the axes, each label once (the panels repeat them)."""
+    seen = {}
+    for ax in fig.axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    fig.legend(seen.values(), seen.keys(), loc="outside lower center", ncol=ncol,
+               frameon=False, **kw)
+
+
 def _mark_nadir(ax, r, style):
     d = r.data
     fz = d["f_coi"] * F_N
@@ -90,8 +100,7 @@ def units_figure(results, event, path):
     for col, (x0, x1) in enumerate([(te - 1, te + 30), (0, max(r.data["t"][-1] for _, r in runs))]):
         for k, r in runs:
             d, st = r.data, UNIT_STYLE[k]
-            lab = UNIT_LABEL[k] if col == 0 else None
-            axes[0, col].plot(d["t"], d["f_coi"] * F_N, label=lab, **st)
+            axes[0, col].plot(d["t"], d["f_coi"] * F_N, label=UNIT_LABEL[k], **st)
             axes[1, col].plot(d["t"], d["P_inj"], **st)
             axes[2, col].plot(d["t"], d["omega"], **st)
             _mark_nadir(axes[0, col], r, st)
@@ -104,7 +113,7 @@ def units_figure(results, event, path):
                        xlabel="time (s)" if row == 2 else None)
     axes[0, 0].set_title("the first 30 s", fontsize=10)
     axes[0, 1].set_title("the whole run", fontsize=10)
-    legend_below(fig, 5, fontsize=9)
+    _legend(fig, 5, fontsize=9)
     fig.suptitle(f"{master.EVENTS[event].label()}: the variable speed unit (Euler turbine) "
                  f"against the fixed-speed units; T_a = {master.T_A:g} s, P0 = {master.P0} "
                  "(● nadir, ▼ second dip)", fontsize=10)
@@ -122,7 +131,7 @@ def models_figure(results, event, path, T_a=master.T_A):
             if r is None:
                 continue
             d, st = r.data, MODEL_STYLE[m]
-            axes[0, j].plot(d["t"], d["f_coi"] * F_N, label=LABEL[m] if j == 0 else None, **st)
+            axes[0, j].plot(d["t"], d["f_coi"] * F_N, label=LABEL[m], **st)
             axes[1, j].plot(d["t"], d["omega"], **st)
             axes[2, j].plot(d["t"], d["P_m"], **st)
             axes[3, j].plot(d["t"], d["g"], **st)
@@ -135,7 +144,7 @@ def models_figure(results, event, path, T_a=master.T_A):
         for j in range(3):
             style_axes(axes[i, j], ylabel=lab if j == 0 else None,
                        xlabel="time (s)" if i == 3 else None)
-    legend_below(fig, 4, fontsize=9)
+    _legend(fig, 4, fontsize=9)
     fig.suptitle(f"{master.EVENTS[event].label()}: the four turbine models; "
                  f"T_a = {T_a:g} s, P0 = {master.P0}", fontsize=10)
     save(fig, path)
@@ -154,19 +163,19 @@ def inertia_figure(results, path):
             if r is None:
                 continue
             d, st = r.data, MODEL_STYLE[m]
-            axes[0, j].plot(d["t"], d["f_coi"] * F_N, label=LABEL[m] if j == 0 else None, **st)
+            axes[0, j].plot(d["t"], d["f_coi"] * F_N, label=LABEL[m], **st)
             axes[1, j].plot(d["t"], d["omega"], **st)
         for k in ("B0", "B1"):
             r = _core_result(results, k, "trip", T_a=T_a)
             if r is not None:
                 axes[0, j].plot(r.data["t"], r.data["f_coi"] * F_N,
-                                label=UNIT_LABEL[k] if j == 0 else None, **UNIT_STYLE[k])
+                                label=UNIT_LABEL[k], **UNIT_STYLE[k])
         axes[0, j].set_title(f"T_a = {T_a:g} s (H = {T_a / 2:g} s)", fontsize=10)
         axes[0, j].set_xlim(te - 1, te + 60)
         style_axes(axes[0, j], ylabel="COI frequency (Hz)" if j == 0 else None)
         style_axes(axes[1, j], ylabel="unit speed ω (pu)" if j == 0 else None,
                    xlabel="time (s)")
-    legend_below(fig, 6, fontsize=9)
+    _legend(fig, 6, fontsize=9)
     fig.suptitle("Trip, droop + inertia (H_v = T_a/2): the machine inertia varied", fontsize=10)
     save(fig, path)
 
@@ -191,7 +200,7 @@ def overload_figure(results, path):
         style_axes(ax, ylabel=lab)
     axes[-1].set_xlabel("time (s)")
     s = runs[0].spec
-    legend_below(fig, 2, fontsize=9)
+    _legend(fig, 2, fontsize=9)
     fig.suptitle(f"Overload: Euler at P0 = {s.p0}, T_a = {s.T_a:g} s, trip, K_f = "
                  f"{master.K_F_OVERLOAD:g}", fontsize=10)
     save(fig, path)
@@ -207,12 +216,11 @@ def capability_figure(cap, path):
                          if r["turbine_model"] == m and r["T_a"] == T_a)
             if pts:
                 x, y = zip(*pts)
-                axes[j].plot(x, y, marker="o", ms=4, label=LABEL[m] if j == 0 else None,
-                             **MODEL_STYLE[m])
+                axes[j].plot(x, y, marker="o", ms=4, label=LABEL[m], **MODEL_STYLE[m])
         style_axes(axes[j], xlabel="dispatch P0 (pu)",
                    ylabel="largest step held (pu)" if j == 0 else None,
                    title=f"T_a = {T_a:g} s")
-    legend_below(fig, 4, fontsize=9)
+    _legend(fig, 4, fontsize=9)
     fig.suptitle(f"The largest step of drawn power the unit holds for {cap['hold_s']:g} s "
                  f"with ω above {cap['omega_guard']}", fontsize=10)
     save(fig, path)
@@ -236,7 +244,7 @@ def envelope_figure(cap, path):
                ylabel="head at the turbine h: min and max (pu)")
     style_axes(axes[1], xlabel="step of drawn power (pu)",
                ylabel="surge tank level x_st: min and max (pu)")
-    legend_below(fig, 4, fontsize=9)
+    _legend(fig, 4, fontsize=9)
     fig.suptitle(f"Hydraulic envelope of the steps up to each model's capability "
                  f"(T_a = {master.T_A:g} s, P0 = {master.P0}, {cap['hold_s']:g} s)", fontsize=10)
     save(fig, path)
@@ -256,12 +264,12 @@ def sweep_figure(rows, path):
                          and r["dt"] == master.DT and all(r.get(k) == v for k, v in kw.items()))
             if pts:
                 x, nadir, rocof = zip(*pts)
-                axes[0, col].plot(x, nadir, marker="o", label=lab if col == 0 else None, **st)
+                axes[0, col].plot(x, nadir, marker="o", label=lab, **st)
                 axes[1, col].plot(x, rocof, marker="o", **st)
         xl = "machine starting time T_a (s)" if factor == "T_a" else "dispatch P0 (pu)"
         style_axes(axes[0, col], ylabel="nadir (Hz)" if col == 0 else None)
         style_axes(axes[1, col], ylabel="RoCoF (Hz/s)" if col == 0 else None, xlabel=xl)
-    legend_below(fig, 3, fontsize=9)
+    _legend(fig, 3, fontsize=9)
     fig.suptitle("Trip: one factor at a time around T_a = 6 s, P0 = 0.6", fontsize=10)
     save(fig, path)
 
@@ -495,7 +503,7 @@ def write_doc(path, rows, c, cap, fig_dir):
           "with TGOV1 governors (5 % droop) and exciters besides the unit at bus 8. Loads are "
           "constant power (constant current for the fault, where a constant power has no "
           "solution near zero voltage). Every unit is rated 100 MW (the system base) and "
-          f"dispatched at P0. The centre-of-inertia frequency weights the speeds of the "
+          "dispatched at P0. The centre-of-inertia frequency weights the speeds of the "
           "machines in service by their inertia.\n")
     t += ("- **VSHP**: the converter FMU (`Generator.fmu`) and `VSHP.fmu` (travelling-wave "
           "penstock, surge tank, PID governor at ω_ref = 1, internal shaft with T_a) on "

@@ -498,6 +498,7 @@ def write_doc(path, rows, c, cap, fig_dir):
         t += f"\n![Capability]({rel}/capability.png)\n\n![Envelope]({rel}/envelope.png)\n\n"
 
     # -- Set-up -----------------------------------------------------------------------
+    off = _core_row(rows, unit="vshp", event="trip", turbine_model=1, case="none")
     t += "## Set-up\n\n"
     t += ("- **Grid**: ANDES 2.0.0, the stock IEEE 14-bus system (60 Hz): four GENROU machines "
           "with TGOV1 governors (5 % droop) and exciters besides the unit at bus 8. Loads are "
@@ -508,10 +509,11 @@ def write_doc(path, rows, c, cap, fig_dir):
     t += ("- **VSHP**: the converter FMU (`Generator.fmu`) and `VSHP.fmu` (travelling-wave "
           "penstock, surge tank, PID governor at ω_ref = 1, internal shaft with T_a) on "
           "ANDES's converter at bus 8 (REGCA1 + REECA1 + REPCA1, `ieee14_solar.xlsx`), its "
-          f"current limit set to {I_MAX} pu (the stock case has 10 pu, with which a fault "
-          "does not even solve). VSHP's `P_avail` feeds the converter's capability-aware "
-          "limit (t_boost 10 s, ramp back 0.2 pu/s). Supports: off (K_f = 0), droop (K_f = 20, "
-          "5 %), droop + inertia (K_f = 20, H_v = T_a/2, T_f = 0.2 s).\n")
+          f"current limit set to {I_MAX} pu (the stock case has 10 pu). VSHP's `P_avail` "
+          "feeds the converter's capability-aware limit (t_boost 10 s, ramp back 0.2 pu/s) "
+          "and its `P_m` the speed guard's floor (below ω = 0.9 the converter's limit falls "
+          "towards the turbine's power, reached at 0.8). Supports: off (K_f = 0), droop "
+          "(K_f = 20, 5 %), droop + inertia (K_f = 20, H_v = T_a/2, T_f = 0.2 s).\n")
     gs = cap.get("gain_scaling")
     if gs:
         u, sc = gs["unscaled"], gs["scaled"]
@@ -540,9 +542,11 @@ def write_doc(path, rows, c, cap, fig_dir):
           "`paux0` (TGOV1N, R = 1e6, one 20 ms lag), the machine's speed goes back as "
           "`omega_shaft` on its line over the step.\n")
     t += ("- **Events** at t = 2 s: " + "; ".join(e.label() for e in master.EVENTS.values())
-          + f". The trip is the largest single loss the system rides through above "
-          f"{master.F_PROTECTION_HZ} Hz (a first under-frequency load-shedding stage) with no "
-          "support from the unit. Runs: "
+          + f". The trip is sized against {master.F_PROTECTION_HZ} Hz (a first "
+          "under-frequency load-shedding stage)"
+          + (f": with the unit's support off its nadir is {off['nadir_hz']:.3f} Hz"
+             + (", above it" if off["nadir_hz"] > master.F_PROTECTION_HZ else ", BELOW it")
+             if off else "") + ". Runs: "
           f"{study.t_end_for('trip', master.T_A):g} s after a trip or a load step at "
           f"T_a = {master.T_A:g} s, 15 T_a at larger T_a, "
           f"{study.t_end_for('fault', master.T_A):g} s after a fault.\n")
@@ -571,8 +575,7 @@ def write_doc(path, rows, c, cap, fig_dir):
           f"pu rms). The same HYGOV equations with VSHP's integral gain k_i = {ki['k_i']} "
           f"instead of ANDES's 1/s differ by {ki['rms_pu']:.1e} pu rms ({ki['max_pu']:.1e} max)"
           + (": the mapping is right, and what separates B0 from the plant's governor is the "
-             "integral gain ANDES's HYGOV cannot take (B0's droop settles in tens of seconds, "
-             "VSHP's in minutes).\n\n" if explained else
+             "integral gain ANDES's HYGOV cannot take.\n\n" if explained else
              ": the integral gain does not explain the difference alone.\n\n"))
     if "hygov_scipy_vs_andes" in c:
         h = c["hygov_scipy_vs_andes"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import pathlib
 import sys
 
 from . import batch, master, report, study
@@ -21,6 +22,8 @@ def main(argv=None):
                    help="the representative subset CI runs instead of the full study")
     s.add_argument("--jobs", type=int, default=None, help="runs at a time (default: cores)")
     s.add_argument("--no-helics", action="store_true")
+    s.add_argument("--resume", action="store_true",
+                   help="read the runs back from OUT/runs instead of running them again")
     w = sub.add_parser("report", help="summary, figures and doc again from a study's "
                        "trajectories and checks")
     w.add_argument("--out", default="results/grid")
@@ -51,7 +54,9 @@ def main(argv=None):
         print(json.dumps({**res.metrics(), "timing": res.timing}, indent=1))
         return
     results, h_eff, c, cap = study.run_study(not args.subset, args.jobs,
-                                             helics=not args.no_helics)
+                                             helics=not args.no_helics,
+                                             runs_dir=pathlib.Path(args.out) / "runs",
+                                             resume=args.resume)
     c["jobs"] = args.jobs or batch.default_jobs()
     study.write(args.out, results, h_eff, c, cap)
     report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures)

@@ -100,7 +100,7 @@ class Spec:
                 else "B0")
         extra = "".join(f"-{k}{v:g}" for k, v in self.plant)
         return (f"{unit}-{self.event or 'undisturbed'}-Ta{self.T_a:g}-P{self.p0:g}"
-                f"-dt{1e3 * self.dt:g}ms{extra}")
+                f"-dt{1e3 * self.dt:g}ms-{self.t_end:g}s{extra}")
 
     def event_obj(self) -> Event | None:
         return None if self.event is None else EVENTS[self.event]

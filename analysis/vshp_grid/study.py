@@ -90,8 +90,36 @@ def _h_eff(r_row):
     return key, h, bound
 
 
-def run_study(full=True, jobs=None, helics=True, log=sys.stderr):
-    """Every run; returns (results {key: Result}, checks dict, capability dict)."""
+def save_runs(directory, results):
+    """Trajectories (CSV) and how each run ended (JSON), so that a study can resume."""
+    directory = pathlib.Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    for k, r in results.items():
+        np.savetxt(directory / f"{k}.csv", np.column_stack([r.data[c] for c in master.COLUMNS]),
+                   delimiter=",", header=",".join(master.COLUMNS), comments="", fmt="%.17g")
+        (directory / f"{k}.json").write_text(json.dumps(
+            {"spec": asdict(r.spec), "stalled": r.stalled, "t_stop": r.t_stop,
+             "stop_message": r.stop_message, "timing": r.timing}))
+
+
+def load_runs(directory) -> dict:
+    results = {}
+    for meta in sorted(pathlib.Path(directory).glob("*.json")):
+        m = json.loads(meta.read_text())
+        s = m["spec"]
+        s["plant"] = tuple(tuple(p) for p in s["plant"])
+        a = np.loadtxt(meta.with_suffix(".csv"), delimiter=",", skiprows=1, ndmin=2)
+        r = master.Result(Spec(**s), {n: a[:, i] for i, n in enumerate(master.COLUMNS)},
+                          stalled=m["stalled"], t_stop=m["t_stop"],
+                          stop_message=m["stop_message"], timing=m["timing"])
+        results[r.spec.key()] = r
+    return results
+
+
+def run_study(full=True, jobs=None, helics=True, log=sys.stderr, runs_dir=None, resume=False):
+    """Every run; returns (results {key: Result}, H_eff, checks dict, capability dict).
+    The runs' trajectories are saved in `runs_dir` as soon as they are done; with
+    `resume` they are read back from there instead of run again."""
     t0 = time.perf_counter()
     if full:
         specs = core_specs() + sweep_specs() + overload_specs()
@@ -104,9 +132,17 @@ def run_study(full=True, jobs=None, helics=True, log=sys.stderr):
     none_load = Spec("vshp", 1, "none", "load", t_end=60.0)
     extra = undisturbed + coupling + [none_load]
     specs = list(dict.fromkeys(specs))
-    runs = batch.run_many(specs + extra, jobs)
-    results = {s.key(): r for s, r in zip(specs, runs)}
-    aux = {s.key(): r for s, r in zip(extra, runs[len(specs):])}
+    if resume:
+        results, aux = load_runs(pathlib.Path(runs_dir) / "study"), load_runs(
+            pathlib.Path(runs_dir) / "checks")
+        runs = list(results.values()) + list(aux.values())
+    else:
+        runs = batch.run_many(specs + extra, jobs)
+        results = {s.key(): r for s, r in zip(specs, runs)}
+        aux = {s.key(): r for s, r in zip(extra, runs[len(specs):])}
+        if runs_dir is not None:
+            save_runs(pathlib.Path(runs_dir) / "study", results)
+            save_runs(pathlib.Path(runs_dir) / "checks", aux)
     print(f"grid study: {len(runs)} runs in {time.perf_counter() - t0:.0f} s", file=log)
 
     # Effective inertia of every trip run at the core dispatch (and of the baselines,
@@ -127,7 +163,7 @@ def run_study(full=True, jobs=None, helics=True, log=sys.stderr):
     if helics:
         from . import federation
 
-        ref = results.get(HELICS_SPEC.key()) or master.run(HELICS_SPEC)
+        ref = aux.get(HELICS_SPEC.key()) or master.run(HELICS_SPEC)
         fed = federation.run(HELICS_SPEC)
         c["helics"] = {"key": HELICS_SPEC.key(),
                        "max_difference": federation.max_difference(fed, ref),

@@ -550,7 +550,7 @@ def write_doc(path, rows, c, cap, fig_dir):
           f"{study.t_end_for('trip', master.T_A):g} s after a trip or a load step at "
           f"T_a = {master.T_A:g} s, 15 T_a at larger T_a, "
           f"{study.t_end_for('fault', master.T_A):g} s after a fault.\n")
-    t += ("- **Metrics** (`master.metrics`): nadir and its time after the event, RoCoF "
+    t += ("- **Metrics** (`master.metrics`): nadir and its time, RoCoF "
           "(steepest mean slope over 500 ms), f 30 s after the event, settling (last time "
           f"outside ±{1e3 * master.SETTLING_BAND_HZ:g} mHz of the final value), second dip, "
           "energy injected above the pre-event power over 10 s and 30 s, ω min, time to the "
@@ -609,13 +609,26 @@ def write_doc(path, rows, c, cap, fig_dir):
     if "b1_vs_b0" in c:
         d = c["b1_vs_b0"]
         b1, b0 = d["B1"], d["B0"]
+        g = baseline.PLANT
+        tau = (1 + g["k_p"] * baseline.R_P_B1) / (g["k_i"] * baseline.R_P_B1)
+        k_steady = b1["dP_dg"] / baseline.R_P_B1 if b1.get("dP_dg") else None
         t += (f"B1 against B0: the quasi-steady frequencies differ by "
-              f"{1e3 * d['difference_hz']:.1f} mHz. B1's steady power-frequency gain is "
-              f"K = {f(b1['K_pu'], 1)} pu/pu against B0's {f(b0['K_pu'], 1)}: B1's R_p = "
-              f"{baseline.R_P_B1} acts on the opening, and its plant turns an opening change "
-              f"into {f(b1.get('dP_dg'), 2)} pu of power per pu (B0: {f(b0.get('dP_dg'), 2)}), "
-              "so the same droop on the opening is a different droop in MW per Hz; B1 also "
-              "carries the surge tank, tunnel and elastic penstock B0 does not.\n\n")
+              f"{1e3 * d['difference_hz']:.1f} mHz. At the end of the run B1's power-frequency "
+              f"gain is K = {f(b1['K_pu'], 1)} pu/pu against B0's {f(b0['K_pu'], 1)}. B1's "
+              f"R_p = {baseline.R_P_B1} acts on the opening, and its plant turns an opening "
+              f"change into {f(b1.get('dP_dg'), 2)} pu of power per pu, so its droop, once "
+              f"settled, is K = {f(k_steady, 1)}; but with the plant's governor gains the "
+              f"droop loop settles with the time constant (1 + k_p R_p)/(k_i R_p) = "
+              f"{tau:.0f} s")
+        if k_steady and b1["K_pu"] < 0.9 * k_steady:
+            t_end = _core_row(rows, unit="B1", event="trip")["t_end_s"]
+            b0_settled = b0["K_pu"] and abs(b0["K_pu"] - baseline.K_F) < 0.05 * baseline.K_F
+            t += (f", so at {t_end:g} s B1 has given only "
+                  f"{b1['K_pu'] / k_steady:.0%} of it"
+                  + (f"; B0's HYGOV, integrating with 1/s, has reached its designed "
+                     f"K = {baseline.K_F:g} within 5 %" if b0_settled else "") + ".\n\n")
+        else:
+            t += ".\n\n"
     return t
 
 

@@ -94,7 +94,7 @@ paper: venv fmu
 # speed unit (Generator.fmu as the converter + VSHP.fmu), the conventional unit (GENROU
 # + HYGOV) and the plant at fixed speed at bus 8; the core set, the sweeps, the
 # overloads, the effective inertia, the unit's capability, the checks and the HELICS
-# variant. Summary in results/grid/, figures in docs/figures/grid/. About an hour on
+# variant. Summary in results/grid/, figures in docs/figures/grid/. About 35 minutes on
 # a 2-core machine; GRID_JOBS runs at a time (default: cores).
 .PHONY: grid grid-subset
 grid: venv fmu

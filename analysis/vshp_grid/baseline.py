@@ -46,11 +46,12 @@ def hygov_parameters(p0, r=None, p=PLANT) -> dict:
                 Tw=p["T_w"], At=p["A_t"], qNL=p["q_nl"], Dt=p["D_t"])
 
 
-def hygov_response(par: dict, p0, t, omega, k_i=1.0):
+def hygov_response(par: dict, p0, t, omega, k_i=1.0, gate=False):
     """HYGOV's mechanical power for the speed trace `omega(t)` (callable), by scipy
     on ANDES 2.0.0's HYGOV equations (andes/models/governor/hygov.py): an
     implementation of its own, to check the mapping without ANDES. `k_i` is the
-    integral gain (ANDES's: 1/s); another value shows what that gain alone does."""
+    integral gain (ANDES's: 1/s); another value shows what that gain alone does.
+    With `gate`, (power, gate) are returned."""
     g0 = opening(p0)
     pref = par["R"] * g0
     gr = 1.0 / par["r"]
@@ -70,7 +71,8 @@ def hygov_response(par: dict, p0, t, omega, k_i=1.0):
                     rtol=1e-9, atol=1e-11, max_step=0.05)
     lg, c, g, q = sol.y
     h = (q / g) ** 2
-    return par["At"] * h * (q - par["qNL"]) - par["Dt"] * (omega(t) - 1.0) * g
+    p_m = par["At"] * h * (q - par["qNL"]) - par["Dt"] * (omega(t) - 1.0) * g
+    return (p_m, g) if gate else p_m
 
 
 def vshp_response(fmu, p0, t, omega, R_p, dt=0.01):

@@ -62,10 +62,10 @@ class Event:
     bus: int = 7
     duration: float = 0.15
 
-    def add_to(self, ss):
+    def add_to(self, ss, s_base=S_BASE):
         if self.kind == "load":
             ss.add("Alter", dict(model="PQ", dev=self.load, src="Ppf", attr="v",
-                                 method="+", amount=self.amount_mw / S_BASE, t=self.t))
+                                 method="+", amount=self.amount_mw / s_base, t=self.t))
         elif self.kind == "trip":
             ss.add("Toggle", dict(model="GENROU", dev=self.gen, t=self.t))
         elif self.kind == "fault":
@@ -114,29 +114,66 @@ def _load(andes, case):
                           default_config=True)
 
 
-class Grid:
-    """One ANDES system with the unit `unit` (Converter or Machine) at bus 8, power
-    flow solved, ready to step from t = 0. `p0` is the unit's dispatch (pu of S_h);
-    `event` (or None) is scheduled as an ANDES event, so it falls on a step boundary."""
+class IEEE14:
+    """ANDES's IEEE 14-bus case (60 Hz, 100 MVA base) with the unit at bus 8."""
 
-    def __init__(self, unit, p0=0.6, event: Event | None = None, dt=0.02):
-        andes = _andes()
-        self.unit = unit
-        machine = isinstance(unit, Machine)
-        ss = _load(andes, MACHINE_CASE if machine else CONVERTER_CASE)
-        ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=UNIT_BUS, Tf=0.02, Tw=0.02, fn=F_N))
-        if machine:
-            self._add_governor(ss, unit)
-        if event is not None:
-            event.add_to(ss)
+    name = "ieee14"
+    f_n = F_N
+    s_base = S_BASE
+    unit_bus = UNIT_BUS
+    unit_genrou = UNIT_GENROU
+    label = "IEEE 14-bus (60 Hz)"
+
+    def load(self, andes, machine: bool):
+        return _load(andes, MACHINE_CASE if machine else CONVERTER_CASE)
+
+    def prepare(self, ss, unit):
+        """Changes to the stock case before setup."""
+        if isinstance(unit, Machine):
+            # The bus-8 machine's stock TGOV1 off (out of service its states start at
+            # 0: a lower limit above 0 would make its initialisation inconsistent).
+            ss.TGOV1.set("u", UNIT_TGOV, 0, attr="v")
+            ss.TGOV1.set("VMIN", UNIT_TGOV, 0.0, attr="v")
         # The slack machine's governor has a minimum of 0.3 pu; the slack gives up what
         # the unit is dispatched above the stock case, which at P0 = 0.9 is below it.
         # Its minimum at 0 keeps every dispatch's start consistent.
         ss.TGOV1.set("VMIN", SLACK_TGOV, 0.0, attr="v")
+
+    def after_setup(self, ss):
+        # The stock converter case trips a line at 1 s and recloses it at 1.1 s.
+        for k, dev in enumerate(ss.Toggle.dev.v):
+            if dev == "Line_1":
+                ss.Toggle.u.v[k] = 0
+
+    def dispatch(self, ss, p0):
+        ss.PV.set("p0", UNIT_PV, p0 * S_H / S_BASE, attr="v")
+        ss.PV.set("pmax", UNIT_PV, max(2.0, ss.PV.get("pmax", UNIT_PV)), attr="v")
+
+
+class Grid:
+    """One ANDES system (`system`, default the IEEE 14-bus case) with the unit `unit`
+    (Converter or Machine), power flow solved, ready to step from t = 0. `p0` is the
+    unit's dispatch (pu of S_h); `event` (or None) is scheduled as an ANDES event, so
+    it falls on a step boundary."""
+
+    def __init__(self, unit, p0=0.6, event: Event | None = None, dt=0.02, system=None):
+        andes = _andes()
+        self.unit = unit
+        self.system = system = system or IEEE14()
+        self.f_n, self._pu = system.f_n, S_H / system.s_base
+        machine = isinstance(unit, Machine)
+        ss = system.load(andes, machine)
+        ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=system.unit_bus, Tf=0.02, Tw=0.02,
+                               fn=system.f_n))
+        system.prepare(ss, unit)
+        if machine:
+            self._add_governor(ss, unit, system.unit_genrou)
+        if event is not None:
+            event.add_to(ss, system.s_base)
         # Before setup: ANDES derives its constant services (the converter's
         # current-limit curves) from the parameters there.
         if machine:
-            ss.GENROU.set("M", UNIT_GENROU, unit.M, attr="v")
+            ss.GENROU.set("M", system.unit_genrou, unit.M, attr="v")
         else:
             # The voltage-dependent current limits flat at the same value (the stock
             # tables reach 10 pu).
@@ -144,17 +181,13 @@ class Grid:
             for name in ("Imax", "Iq1", "Iq2", "Iq3", "Iq4", "Ip1", "Ip2", "Ip3", "Ip4"):
                 ss.REECA1.set(name, reec, unit.i_max, attr="v")
         ss.setup()
-        # The stock converter case trips a line at 1 s and recloses it at 1.1 s.
-        for k, dev in enumerate(ss.Toggle.dev.v):
-            if dev == "Line_1":
-                ss.Toggle.u.v[k] = 0
+        system.after_setup(ss)
         # Constant-power loads, so that a load step is a power step (ANDES's default
         # converts PQ loads to constant impedance for the dynamics); constant current
         # for a fault, since a constant power has no solution near zero voltage.
         ss.PQ.config.p2p, ss.PQ.config.p2i, ss.PQ.config.p2z = (
             (0.0, 1.0, 0.0) if event is not None and event.kind == "fault" else (1.0, 0.0, 0.0))
-        ss.PV.set("p0", UNIT_PV, p0 * S_H / S_BASE, attr="v")
-        ss.PV.set("pmax", UNIT_PV, max(2.0, ss.PV.get("pmax", UNIT_PV)), attr="v")
+        system.dispatch(ss, p0)
         if not ss.PFlow.run():
             raise RuntimeError("ANDES power flow did not converge")
         cfg = ss.TDS.config
@@ -170,32 +203,29 @@ class Grid:
         # Addresses of the dynamic-only variables exist from TDS.init on.
         self._f_addr = ss.BusFreq.f.a[list(ss.BusFreq.idx.v).index(UNIT_BUSFREQ)]
         self._omega_addr = np.array(ss.GENROU.omega.a)
-        self.M = np.array(ss.GENROU.M.v, dtype=float)
+        self.M = np.array(ss.GENROU.M.v, dtype=float) * np.array(ss.GENROU.Sn.v, dtype=float)
         if machine:
-            k = list(ss.GENROU.idx.v).index(UNIT_GENROU)
+            k = list(ss.GENROU.idx.v).index(system.unit_genrou)
             self._pe_addr = ss.GENROU.Pe.a[k]
             self._unit_omega_addr = ss.GENROU.omega.a[k]
             gov = ss.HYGOV if unit.governor == "hygov" else ss.TGOV1N
             self._gov, self._gov_k = gov, list(gov.idx.v).index(UNIT_GOV)
-            self.p0 = float(ss.dae.y[self._pe_addr]) * S_BASE / S_H
+            self.p0 = float(ss.dae.y[self._pe_addr]) / self._pu
         else:
-            self._pe_addr = ss.REGCA1.Pe.a[0]
-            self._gen = ss.REGCA1.idx.v[0]
+            k = list(ss.REGCA1.bus.v).index(system.unit_bus)
+            self._pe_addr = ss.REGCA1.Pe.a[k]
+            self._gen = ss.REGCA1.idx.v[k]
             self.p0 = self.unit_power_command()
 
     @staticmethod
-    def _add_governor(ss, unit: Machine):
-        """The bus-8 machine's governor: its stock TGOV1 off, the unit's on."""
-        ss.TGOV1.set("u", UNIT_TGOV, 0, attr="v")
-        # Out of service its states start at 0: a lower limit above 0 would make its
-        # initialisation inconsistent.
-        ss.TGOV1.set("VMIN", UNIT_TGOV, 0.0, attr="v")
+    def _add_governor(ss, unit: Machine, syn):
+        """The unit machine's governor."""
         if unit.governor == "hygov":
-            ss.add("HYGOV", dict(idx=UNIT_GOV, syn=UNIT_GENROU, **unit.hygov))
+            ss.add("HYGOV", dict(idx=UNIT_GOV, syn=syn, **unit.hygov))
         elif unit.governor == "paux":
             # Droop gain 1e-6 (R = 1e6): the output is pref + paux through one short
             # lag, the lead-lag a unit gain (T2 = T3), limits out of the way.
-            ss.add("TGOV1N", dict(idx=UNIT_GOV, syn=UNIT_GENROU, R=1e6, T1=T_PAUX,
+            ss.add("TGOV1N", dict(idx=UNIT_GOV, syn=syn, R=1e6, T1=T_PAUX,
                                   T2=1.0, T3=1.0, VMAX=10.0, VMIN=-10.0, Dt=0.0))
         else:
             raise ValueError(f"unknown governor {unit.governor!r}")
@@ -211,15 +241,15 @@ class Grid:
 
     def set_unit_power(self, p):
         """The converter's power command (pu of S_h), into REECA1's Pref0."""
-        self.ss.RenGen.set_pref(self.ss, self._gen, p * S_H / S_BASE)
+        self.ss.RenGen.set_pref(self.ss, self._gen, p * self._pu)
 
     def unit_power_command(self):
-        return float(self.ss.RenGen.get_pref(self.ss, self._gen)) * S_BASE / S_H
+        return float(self.ss.RenGen.get_pref(self.ss, self._gen)) / self._pu
 
     def set_mechanical_power(self, p):
         """The bus-8 machine's mechanical power (pu of S_h) through its pass-through
         governor: `paux0` is what it adds to the dispatch."""
-        self._gov.paux0.v[self._gov_k] = (p - self.p0) * S_H / S_BASE
+        self._gov.paux0.v[self._gov_k] = (p - self.p0) * self._pu
 
     def unit_frequency(self):
         """Frequency measured at the unit's bus (pu), what the converter sees."""
@@ -227,7 +257,7 @@ class Grid:
 
     def unit_power(self):
         """Active power the unit injects at bus 8 (pu of S_h)."""
-        return float(self.ss.dae.y[self._pe_addr]) * S_BASE / S_H
+        return float(self.ss.dae.y[self._pe_addr]) / self._pu
 
     def machine_speed(self):
         """The bus-8 machine's speed (pu)."""
@@ -241,12 +271,12 @@ class Grid:
         """The conventional unit's speed, mechanical power, gate, flow and head (pu),
         named as VSHP's outputs."""
         gov = self._gov
-        return {"omega": self.machine_speed(), "P_m": self._var(gov.pout) * S_BASE / S_H,
+        return {"omega": self.machine_speed(), "P_m": self._var(gov.pout) / self._pu,
                 "g": self._var(gov.LAG_y), "q": self._var(gov.q_y), "h": self._var(gov.h)}
 
     def coi_frequency(self):
         """Centre-of-inertia frequency (pu): the speeds of the machines in service
-        weighted by their M (a tripped machine leaves the sum)."""
+        weighted by their inertia M*S_n (a tripped machine leaves the sum)."""
         w = self.M * np.asarray(self.ss.GENROU.u.v, dtype=float)
         return float(w @ np.asarray(self.ss.dae.x[self._omega_addr]) / w.sum())
 

@@ -319,21 +319,26 @@ DIP_PROMINENCE_HZ = 0.005
 SETTLING_BAND_HZ = 0.010
 
 
-def second_dip(t, f_hz, k_nadir):
-    """The minimum after the first recovery from the nadir, when the frequency
-    recovered by DIP_PROMINENCE_HZ and then fell again by as much; else None."""
-    peak = f_hz[k_nadir]
-    k_peak = None
-    for k in range(k_nadir + 1, len(f_hz)):
-        if k_peak is None:
-            if f_hz[k] >= f_hz[k_nadir] + DIP_PROMINENCE_HZ:
-                k_peak, peak = k, f_hz[k]
-        elif f_hz[k] > peak:
-            peak = f_hz[k]
-        elif f_hz[k] <= peak - DIP_PROMINENCE_HZ:
-            j = k + int(np.argmin(f_hz[k:]))
-            return float(f_hz[j]), float(t[j])
-    return None
+def dips(t, f_hz, k0=0, prominence=DIP_PROMINENCE_HZ):
+    """From sample `k0` on: the first dip's minimum and the deepest later dip (or None),
+    each (f, t). The first dip ends when the frequency has recovered from its minimum
+    by `prominence`; a later dip is a fall by as much from the highest point since."""
+    n = len(f_hz)
+    k_min = k0
+    k = k0 + 1
+    while k < n and f_hz[k] < f_hz[k_min] + prominence:
+        if f_hz[k] < f_hz[k_min]:
+            k_min = k
+        k += 1
+    first = (float(f_hz[k_min]), float(t[k_min]))
+    k_peak = k
+    for j in range(k, n):
+        if f_hz[j] > f_hz[k_peak]:
+            k_peak = j
+        elif f_hz[j] <= f_hz[k_peak] - prominence:
+            m = j + int(np.argmin(f_hz[j:]))
+            return first, (float(f_hz[m]), float(t[m]))
+    return first, None
 
 
 def settling_time(t, f_hz, t_event, band=SETTLING_BAND_HZ):
@@ -368,7 +373,7 @@ def metrics(r: Result) -> dict:
     t, f_hz = d["t"], d["f_coi"] * F_N
     te = r.t_event
     k_n = int(np.argmin(f_hz))
-    dip = second_dip(t, f_hz, k_n)
+    dip = dips(t, f_hz, k_n)[1]
     omega = d["omega"]
     below = np.nonzero(omega < OMEGA_GUARD)[0]
     row = {

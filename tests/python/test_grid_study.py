@@ -212,9 +212,12 @@ def test_metrics_on_synthetic_traces():
     assert t[k] == pytest.approx(25.0)
     # The minimum is the second dip; the first, shallower one comes before it.
     k1 = int(np.argmin(np.where(t < 10, f, 99)))
-    dip = master.second_dip(t, f, k1)
+    dip = master.dips(t, f, k1)[1]
     assert dip is not None and dip[0] == pytest.approx(59.4) and dip[1] == pytest.approx(25.0)
-    assert master.second_dip(t, np.minimum.accumulate(f), k1) is None
+    assert master.dips(t, np.minimum.accumulate(f), k1)[1] is None
+    # From the start: the first dip is the shallower one, found before the deeper.
+    first, later = master.dips(t, f)
+    assert first == pytest.approx((59.5, 5.0)) and later == pytest.approx((59.4, 25.0))
     # Within 10 mHz of 59.7 from the time the ramp 59.4 -> 59.7 passes 59.69.
     t_in = 25 + 35 * (0.29 / 0.30)
     assert master.settling_time(t, f, 2.0) == pytest.approx(t_in - 2.0, abs=0.03)

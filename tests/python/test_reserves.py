@@ -1,0 +1,92 @@
+"""The frequency-reserve checker and the capacity search on synthetic traces whose
+verdicts are known by construction (no FMU, no grid)."""
+
+import numpy as np
+import pytest
+
+from vshp_grid import reserves
+
+T = np.arange(0.0, 60.0001, 0.01)
+C = 0.2
+
+
+def _ffr_trace(rise=0.5, hold=5.5, rate=0.2, second_dip=49.65):
+    """f falls from 50 Hz at 2 s to 49.6 Hz at 4 s (crossing 49.7 Hz at 3.5 s),
+    recovers to 49.9 Hz at 15 s, dips to `second_dip` at 25 s and settles at 49.9 Hz;
+    the unit's power rises from the crossing to C in `rise` s, is held `hold` s and
+    ramps down at `rate`*C/s."""
+    f = np.interp(T, [0, 2, 4, 15, 25, 40, 60], [50, 50, 49.6, 49.9, second_dip, 49.9, 49.9])
+    t_full = 3.5 + rise
+    dp = np.interp(T, [0, 3.5, t_full, t_full + hold, t_full + hold + 1 / rate, 60],
+                   [0, 0, C, C, 0, 0])
+    return f, dp
+
+
+def test_ffr_passes_a_trace_that_meets_every_criterion():
+    f, dp = _ffr_trace()
+    r = reserves.check_ffr(T, f, dp, C, f)
+    assert r["pass"], r
+    assert r["t_crossing_s"] == pytest.approx(3.5, abs=1e-9)
+    # 99 % of C (the test's tolerance) 0.495 s after the crossing.
+    assert r["activation_s"] == pytest.approx(0.495, abs=1e-6)
+    assert r["hold_s"] == pytest.approx(5.5 + 0.005 + 0.05, abs=1e-6)
+    assert r["first_nadir_hz"] == pytest.approx(49.6)
+    assert r["second_dip_hz"] == pytest.approx(49.65)
+    assert r["deactivation_max_per_s"] == pytest.approx(0.2, rel=1e-6)
+
+
+@pytest.mark.parametrize("kwargs, failed", [
+    (dict(rise=1.5), "activation"),                # full 1.5 s after the crossing
+    (dict(hold=4.0), "hold"),                      # held 4 s
+    (dict(rate=0.5), "deactivation"),              # 50 %/s
+    (dict(second_dip=49.55), "no_deeper_second_dip"),
+])
+def test_ffr_fails_each_criterion_alone(kwargs, failed):
+    f, dp = _ffr_trace(**kwargs)
+    r = reserves.check_ffr(T, f, dp, C, f)
+    assert not r["pass"]
+    assert [k for k, ok in r["criteria"].items() if not ok] == [failed]
+
+
+def test_ffr_is_not_triggered_above_its_level():
+    f = np.interp(T, [0, 2, 4, 60], [50, 50, 49.75, 49.9])
+    r = reserves.check_ffr(T, f, np.zeros_like(T), C, f)
+    assert not r["pass"] and not r["criteria"]["triggered"]
+
+
+@pytest.mark.parametrize("tau, half, full", [(6.0, True, True), (7.0, True, False),
+                                            (8.0, False, False)])
+def test_fcrd_step_response_of_a_first_order_unit(tau, half, full):
+    # 1 - exp(-5/tau) >= 0.5*0.99 needs tau <= 7.32 s; 1 - exp(-30/tau) >= 0.99 needs
+    # tau <= 6.51 s.
+    dp = C * (1.0 - np.exp(-np.clip(T - 1.0, 0.0, None) / tau))
+    r = reserves.check_fcrd(T, dp, C, 1.0)
+    assert r["criteria"]["half_in_time"] is half
+    assert r["criteria"]["full_in_time"] is full
+    assert r["pass"] is (half and full)
+
+
+def test_fcrd_fails_a_response_that_is_not_held():
+    dp = np.interp(T, [0, 1, 3, 40, 50, 60], [0, 0, C, C, 0.5 * C, 0.5 * C])
+    r = reserves.check_fcrd(T, dp, C, 1.0)
+    assert r["criteria"]["full_in_time"] and not r["criteria"]["held"] and not r["pass"]
+
+
+@pytest.mark.parametrize("limit", [0.0137, 0.237, 0.49])
+def test_capacity_search_brackets_the_limit(limit):
+    calls = []
+
+    def trial(c):
+        calls.append(c)
+        return c <= limit, {"c": c}
+
+    r = reserves.search_capacity(trial)
+    assert r["pass_at_capacity"] is True and r["fail_above"] is False
+    assert limit / reserves.FAIL_ABOVE < r["capacity_pu"] <= limit
+    assert len(calls) == len(set(calls)) < 20
+
+
+def test_capacity_search_reports_both_ends():
+    assert reserves.search_capacity(lambda c: (True, {}))["bounded"] is False
+    r = reserves.search_capacity(lambda c: (False, {"why": "x"}))
+    assert r["capacity_pu"] == 0.0 and r["failing"] == {"why": "x"}

@@ -36,9 +36,9 @@ const fn base_unit(name: &'static str, s: i32) -> UnitDef {
 const FMU: Fmu = Fmu {
     model_identifier: "Generator",
     description: "Converter of a variable speed unit: droop with dead band, virtual inertia, \
-power and ramp limits, a speed guard down to the turbine's power P_turbine and the turbine's \
-capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; \
-per unit on the plant's bases",
+fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed \
+guard down to the turbine's power P_turbine and the turbine's capability P_avail (a timed boost \
+above it); P_g follows the set-point through a first-order lag; per unit on the plant's bases",
     generation_tool: concat!("vshp-generator ", env!("CARGO_PKG_VERSION"), " build.rs"),
     units: &[base_unit("1", 0), base_unit("s", 1), base_unit("1/s", -1)],
     variables: variables::VARIABLES,
@@ -65,7 +65,13 @@ its default 1e3 bounds nothing), VSHP's output <code>P_m</code> to <code>P_turbi
 goes to the grid. <code>P_ref</code> plus droop is held at or below <code>max(P_avail, P_min)</code>, \
 except for a boost: when it exceeds that bound, the excess passes for <code>t_boost</code>, \
 then the excess allowed (<code>cap</code>) falls at <code>P_rate_back</code> to zero; a new boost \
-is granted once it has stayed at or below the bound for <code>t_boost</code>. Between \
+is granted once it has stayed at or below the bound for <code>t_boost</code>. With \
+<code>P_ffr</code> &gt; 0 (default 0: off), the fast frequency reserve: the moment \
+<code>f_grid</code> (the raw input, as a relay sees it) falls to <code>f_ffr</code> or below, \
+<code>P_ffr_out</code> steps to <code>P_ffr</code>, is held <code>t_ffr_hold</code>, then falls \
+at <code>ffr_ramp*P_ffr</code> per second to zero, and can trigger again \
+<code>t_ffr_rearm</code> after that; like the virtual inertia it is not bounded by \
+<code>P_avail</code>, the limits below apply. Between \
 <code>omega_guard</code> and <code>omega_trip</code> the speed guard takes the upper limit from \
 <code>P_max</code> down to the turbine's power <code>P_floor</code>, not to zero: at \
 <code>omega_trip</code> the converter stops drawing on the shaft's kinetic energy, the shaft stops \
@@ -75,7 +81,7 @@ decelerating from its side, and the unit keeps its base power. The guard wins ov
 input derivatives. It can get, set and serialize its state.</p>\n\
 <pre>\nT_f * df_m/dt = f_grid - f_m\n\
 P_sust = min(P_ref + K_f*dz(1 - f_grid), max(P_avail, P_min) + cap)\n\
-P* = P_sust - 2*H_v*df_m/dt\n\
+P* = P_sust - 2*H_v*df_m/dt + P_ffr_out\n\
 P_floor = clamp(P_turbine, 0, P_max)\n\
 P_lim = min(P_max, P_floor + (P_max - P_floor)*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1))\n\
 T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| &lt;= P_rate\n</pre>",

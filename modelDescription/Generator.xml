@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{ee7d459b-2e8b-2aa7-9e3b-2a9976ca2d4e}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{3688b653-ccb4-17cf-3c12-9cb19b0a21c8}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -73,7 +73,7 @@
     <ScalarVariable name="P_e" valueReference="16" description="Power delivered to the grid (pu; lossless, equals P_g)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_star" valueReference="17" description="Set-point P_sust + virtual inertia, before the power limits (pu)" causality="output" initial="calculated">
+    <ScalarVariable name="P_star" valueReference="17" description="Set-point P_sust + virtual inertia + FFR, before the power limits (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="P_droop" valueReference="18" description="Droop share K_f*dz(1 - f_grid) of the set-point (pu)" causality="output" initial="calculated">
@@ -109,6 +109,24 @@
     <ScalarVariable name="P_turbine" valueReference="28" description="The turbine&apos;s mechanical power (pu of P_R; connect to VSHP.P_m): the speed guard takes the power down to it, within [0, P_max], not to zero, so the shaft stops decelerating at omega_trip; the default 0 means unconnected (the guard down to zero)" causality="input">
       <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="P_ffr" valueReference="29" description="Fast frequency reserve: the power step when f_grid falls to f_ffr (pu of P_R; 0 = off); like the virtual inertia not bounded by P_avail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="1.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_ffr" valueReference="30" description="Activation level of the FFR on the raw f_grid (pu; 0.994 = 49.7 Hz at 50 Hz)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.9" max="1.0" start="0.994"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_ffr_hold" valueReference="31" description="Support duration of the FFR: P_ffr is held this long from the trigger" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="600.0" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ffr_ramp" valueReference="32" description="Deactivation rate of the FFR after the hold, as a fraction of P_ffr per second" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="1e-6" max="100.0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_ffr_rearm" valueReference="33" description="Time from the end of the FFR&apos;s deactivation until it can trigger again" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1000000.0" start="900.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_ffr_out" valueReference="34" description="FFR share of the set-point: P_ffr from the trigger for t_ffr_hold, then ramped to 0 at ffr_ramp*P_ffr per second (pu)" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -122,6 +140,7 @@
       <Unknown index="23"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
+      <Unknown index="35"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="16"/>
@@ -134,6 +153,7 @@
       <Unknown index="23"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
+      <Unknown index="35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

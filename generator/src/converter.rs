@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! T_f * df_m/dt = f_grid - f_m
-//! P*  = P_ref + K_f*dz(1 - f_grid) - 2*H_v*df_m/dt
+//! P*  = P_ref + K_f*dz(1 - f_grid) - 2*H_v*df_m/dt + P_ffr_out
 //! P_lim = min(P_max, P_guard(omega)),  P_floor = clamp(P_turbine, 0, P_max)
 //! P_guard = P_floor + (P_max - P_floor)*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1)
 //! T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| <= P_rate
@@ -20,6 +20,11 @@
 //! `S = P_ref + K_f*dz(1 - f_grid)` is bounded by `B = max(P_avail, P_min)`
 //! except during a boost, [`Boost`]; the virtual inertia share is never bounded
 //! by it, so in the first line `P_ref + K_f*dz(..)` becomes `P_sust = min(S, B + cap)`.
+//!
+//! The fast frequency reserve (docs/model.md §13, "Fast frequency reserve"),
+//! [`Ffr`]: `P_ffr_out` steps to `P_ffr` when `f_grid` falls to `f_ffr`, is held,
+//! then ramped back; it lasts seconds, so like the virtual inertia it comes
+//! after the capability bound.
 
 use vshp::numerics::dopri5::Dopri5;
 use vshp::numerics::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
@@ -40,6 +45,11 @@ pub struct Params {
     pub P_rate: f64,
     pub t_boost: f64,
     pub P_rate_back: f64,
+    pub P_ffr: f64,
+    pub f_ffr: f64,
+    pub t_ffr_hold: f64,
+    pub ffr_ramp: f64,
+    pub t_ffr_rearm: f64,
 }
 
 /// The inputs at one instant, and their rates of change (first-order hold).
@@ -79,6 +89,8 @@ pub struct Signals {
     pub P_droop: f64,
     /// Virtual inertia share `-2*H_v*df_m/dt`.
     pub P_inertia: f64,
+    /// Fast frequency reserve share, [`Ffr::share`].
+    pub P_ffr: f64,
     /// Sustained part `P_ref` + droop after the capability bound.
     pub P_sust: f64,
     /// Set-point before the limits.
@@ -155,19 +167,25 @@ impl Params {
 
     /// The signals with the sustained part allowed `cap` above the bound
     /// ([`Boost::cap`]; infinite: unbounded, and then bit for bit the
-    /// converter without the bound).
-    pub fn signals(&self, u: &Inputs, x: &[f64; NX], cap: f64) -> Signals {
+    /// converter without the bound) and the FFR share `p_ffr`.
+    pub fn signals(&self, u: &Inputs, x: &[f64; NX], cap: f64, p_ffr: f64) -> Signals {
         let df_m = (u.f_grid - x[F_M]) / self.T_f;
         let p_droop = self.droop(u);
         let p_inertia = -2.0 * self.H_v * df_m;
         let p_sust = (u.P_ref + p_droop).min(self.bound(u) + cap);
-        let p_star = p_sust + p_inertia;
+        let mut p_star = p_sust + p_inertia;
+        // Added only when non-zero: `-0.0 + 0.0` is `+0.0`, and with the FFR
+        // idle the set-point is the one without it, bit for bit.
+        if p_ffr != 0.0 {
+            p_star += p_ffr;
+        }
         let p_lim = self.P_max.min(self.p_guard(u));
         let p_target = p_star.max(self.P_min).min(p_lim);
         let dp_g = ((p_target - x[P_G]) / self.T_p).clamp(-self.P_rate, self.P_rate);
         Signals {
             P_droop: p_droop,
             P_inertia: p_inertia,
+            P_ffr: p_ffr,
             P_sust: p_sust,
             P_star: p_star,
             P_lim: p_lim,
@@ -178,12 +196,13 @@ impl Params {
     }
 
     /// The steady state at held inputs, starting at `t`: filter settled,
-    /// power at its target, the boost as [`Boost::start`] gives it.
-    pub fn equilibrium(&self, u: &Inputs, t: f64) -> ([f64; NX], Boost) {
+    /// power at its target, the boost and the FFR as [`Boost::start`] and
+    /// [`Ffr::start`] give them (neither adds anything at the start).
+    pub fn equilibrium(&self, u: &Inputs, t: f64) -> ([f64; NX], Boost, Ffr) {
         let boost = Boost::start(self, u, t);
         let mut x = [u.f_grid, 0.0];
-        x[P_G] = self.signals(u, &x, boost.cap(self, t)).P_target;
-        (x, boost)
+        x[P_G] = self.signals(u, &x, boost.cap(self, t), 0.0).P_target;
+        (x, boost, Ffr::start(self, u, t))
     }
 
     /// Times at which the excess, inputs moving from `u0` at `t0` along
@@ -223,22 +242,34 @@ impl Params {
         let mut lo = a;
         for hi in ends {
             if above(hi) != side {
-                let mut hi = hi;
-                loop {
-                    let mid = 0.5 * (lo + hi);
-                    if mid <= lo || mid >= hi {
-                        return Some(hi);
-                    }
-                    if above(mid) == side {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
+                return Some(bisect(|t| above(t) != side, lo, hi));
             }
             lo = hi;
         }
         None
+    }
+
+    /// When the FFR, triggered at `since`, has ramped back to zero.
+    fn ffr_end(&self, since: f64) -> f64 {
+        since + self.t_ffr_hold + 1.0 / self.ffr_ramp
+    }
+}
+
+/// The first time in `(lo, hi]` at which `flipped` holds, given that it
+/// holds at `hi`, not at `lo`, and changes once in between: bisection to
+/// rounding, returning the bracket's end on the new side, so that the
+/// transition taken there sees the new side.
+fn bisect(flipped: impl Fn(f64) -> bool, mut lo: f64, mut hi: f64) -> f64 {
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            return hi;
+        }
+        if flipped(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
     }
 }
 
@@ -368,6 +399,89 @@ fn ramp_end(p: &Params, at: f64, cap: f64) -> f64 {
     at + cap / p.P_rate_back
 }
 
+/// The fast frequency reserve (docs/model.md §13): a relay on the raw
+/// `f_grid`, not on the filtered `f_m`, since the product asks for the full
+/// power within 1.3 s of the crossing. Its transitions are events in time,
+/// located exactly inside a step; `P_ffr = 0` turns it off (armed for ever,
+/// no events, no share).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ffr {
+    /// Triggers the moment `f_grid` is at or below `f_ffr`.
+    Armed,
+    /// Triggered at `since`: `P_ffr` for `t_ffr_hold`, then falling at
+    /// `ffr_ramp*P_ffr` per second to zero.
+    Active { since: f64 },
+    /// Ramped back to zero at `ended` (or started at or below `f_ffr`):
+    /// armed again `t_ffr_rearm` later.
+    Spent { ended: f64 },
+}
+
+impl Ffr {
+    /// A start at or below the level is dispatch, not an event (as for the
+    /// boost): the reserve starts spent.
+    pub fn start(p: &Params, u: &Inputs, t: f64) -> Ffr {
+        if p.P_ffr > 0.0 && u.f_grid <= p.f_ffr {
+            Ffr::Spent { ended: t }
+        } else {
+            Ffr::Armed
+        }
+    }
+
+    /// The FFR share of the set-point at `t`.
+    pub fn share(&self, p: &Params, t: f64) -> f64 {
+        match *self {
+            Ffr::Active { since } => {
+                let hold_end = since + p.t_ffr_hold;
+                p.P_ffr * (1.0 - p.ffr_ramp * (t - hold_end)).clamp(0.0, 1.0)
+            }
+            Ffr::Armed | Ffr::Spent { .. } => 0.0,
+        }
+    }
+
+    /// Takes every transition due at `t` (inputs `u`). A frequency still at
+    /// or below the level when the reserve is armed again triggers it again.
+    fn settle(&mut self, p: &Params, u: &Inputs, t: f64) {
+        loop {
+            *self = match *self {
+                Ffr::Armed if p.P_ffr > 0.0 && u.f_grid <= p.f_ffr => Ffr::Active { since: t },
+                Ffr::Active { since } if t >= p.ffr_end(since) => Ffr::Spent {
+                    ended: p.ffr_end(since),
+                },
+                Ffr::Spent { ended } if t >= ended + p.t_ffr_rearm => Ffr::Armed,
+                _ => return,
+            };
+        }
+    }
+
+    /// The next time in `(t, t1]` at which a transition is due or the share
+    /// has a kink (the hold's end), or `t1`. The trigger: `f_grid` is on a
+    /// straight line, so the first instant at or below the level is found
+    /// by bisection to rounding.
+    fn next_event(&self, p: &Params, u0: &Inputs, rate: &Inputs, t0: f64, t: f64, t1: f64) -> f64 {
+        match *self {
+            Ffr::Armed if p.P_ffr > 0.0 => {
+                let low = |t: f64| u0.along(rate, t - t0).f_grid <= p.f_ffr;
+                if low(t1) {
+                    bisect(low, t, t1)
+                } else {
+                    t1
+                }
+            }
+            Ffr::Armed => t1,
+            Ffr::Active { since } => {
+                let hold_end = since + p.t_ffr_hold;
+                let next = if t < hold_end {
+                    hold_end
+                } else {
+                    p.ffr_end(since)
+                };
+                next.min(t1)
+            }
+            Ffr::Spent { ended } => (ended + p.t_ffr_rearm).min(t1),
+        }
+    }
+}
+
 /// The controls over a communication step, inputs on their ramps from `t0`.
 struct Ode<'a> {
     p: &'a Params,
@@ -375,6 +489,7 @@ struct Ode<'a> {
     rate: Inputs,
     t0: f64,
     boost: Boost,
+    ffr: Ffr,
 }
 
 impl OdeSystem for Ode<'_> {
@@ -383,9 +498,12 @@ impl OdeSystem for Ode<'_> {
     }
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         let u = self.u0.along(&self.rate, t - self.t0);
-        let s = self
-            .p
-            .signals(&u, &[x[F_M], x[P_G]], self.boost.cap(self.p, t));
+        let s = self.p.signals(
+            &u,
+            &[x[F_M], x[P_G]],
+            self.boost.cap(self.p, t),
+            self.ffr.share(self.p, t),
+        );
         dxdt[F_M] = s.df_m;
         dxdt[P_G] = s.dP_g;
     }
@@ -394,11 +512,12 @@ impl OdeSystem for Ode<'_> {
     }
 }
 
-/// Advances `x` and `boost` from `t0` (inputs `u0` there, changing at `rate`)
-/// to `t1` with Dormand-Prince 5(4) at relative and absolute tolerance `tol`,
-/// split at the boost's transitions so that they are exact whatever the
-/// communication steps; the clamps are kinks that the step-size control
-/// resolves. `h_next` carries the step proposal from one call to the next.
+/// Advances `x`, `boost` and `ffr` from `t0` (inputs `u0` there, changing at
+/// `rate`) to `t1` with Dormand-Prince 5(4) at relative and absolute
+/// tolerance `tol`, split at the boost's and the FFR's transitions so that
+/// they are exact whatever the communication steps; the clamps are kinks that
+/// the step-size control resolves. `h_next` carries the step proposal from one
+/// call to the next.
 #[allow(clippy::too_many_arguments)] // one integration, its data named
 pub fn advance(
     p: &Params,
@@ -408,22 +527,28 @@ pub fn advance(
     t1: f64,
     x: &mut [f64; NX],
     boost: &mut Boost,
+    ffr: &mut Ffr,
     tol: f64,
     h_next: &mut f64,
 ) -> Result<(), String> {
     let mut t = t0;
     loop {
-        boost.settle(p, &u0.along(&rate, t - t0), t);
+        let u = u0.along(&rate, t - t0);
+        boost.settle(p, &u, t);
+        ffr.settle(p, &u, t);
         if t >= t1 {
             return Ok(());
         }
-        let te = boost.next_event(p, &u0, &rate, t0, t, t1);
+        let te = boost
+            .next_event(p, &u0, &rate, t0, t, t1)
+            .min(ffr.next_event(p, &u0, &rate, t0, t, t1));
         let mut ode = Ode {
             p,
             u0,
             rate,
             t0,
             boost: *boost,
+            ffr: *ffr,
         };
         integrate(&mut ode, t, te, x, tol, h_next)?;
         boost.anchor(p, te);
@@ -471,6 +596,11 @@ mod tests {
             P_rate: 1.0,
             t_boost: 10.0,
             P_rate_back: 0.2,
+            P_ffr: 0.0,
+            f_ffr: 0.994,
+            t_ffr_hold: 5.0,
+            ffr_ramp: 0.2,
+            t_ffr_rearm: 900.0,
         }
     }
 
@@ -499,17 +629,19 @@ mod tests {
         p: Params,
         x: [f64; NX],
         boost: Boost,
+        ffr: Ffr,
         t: f64,
         h: f64,
     }
 
     impl Run {
         fn new(p: Params, u: &Inputs) -> Run {
-            let (x, boost) = p.equilibrium(u, 0.0);
+            let (x, boost, ffr) = p.equilibrium(u, 0.0);
             Run {
                 p,
                 x,
                 boost,
+                ffr,
                 t: 0.0,
                 h: 0.0,
             }
@@ -529,6 +661,7 @@ mod tests {
                     t1,
                     &mut self.x,
                     &mut self.boost,
+                    &mut self.ffr,
                     1e-10,
                     &mut self.h,
                 )
@@ -542,7 +675,12 @@ mod tests {
         }
 
         fn signals(&self, u: &Inputs) -> Signals {
-            self.p.signals(u, &self.x, self.boost.cap(&self.p, self.t))
+            self.p.signals(
+                u,
+                &self.x,
+                self.boost.cap(&self.p, self.t),
+                self.ffr.share(&self.p, self.t),
+            )
         }
     }
 
@@ -612,7 +750,7 @@ mod tests {
                 P_ref: 0.5,
                 ..turning(omega, 0.7)
             };
-            let (x, _) = p.equilibrium(&u, 0.0);
+            let (x, ..) = p.equilibrium(&u, 0.0);
             assert_eq!(x[P_G], 0.7, "{omega}");
         }
     }
@@ -907,5 +1045,112 @@ mod tests {
         r.held(35.0, dip);
         assert!((r.x[P_G] - 0.9).abs() < 1e-9);
         assert!((r.boost.remaining(&p, r.t) - 7.1).abs() < 1e-9);
+    }
+
+    /// FFR of 0.2 with the droop off, held 4.99 s (so that the hold's and the
+    /// ramp's ends fall inside steps when the trigger is on the grid), armed
+    /// again 20 s after the ramp back.
+    fn ffr() -> Params {
+        Params {
+            K_f: 0.0,
+            P_ffr: 0.2,
+            t_ffr_hold: 4.99,
+            t_ffr_rearm: 20.0,
+            ..defaults()
+        }
+    }
+
+    /// Frequency falling at 0.7 %/s from 1.0 at 1 s: the trigger at
+    /// 1 + 0.006/0.007 s, inside a step; the hold ends 4.99 s later, the ramp
+    /// back 5 s after that, the re-arming 20 s later, all inside steps.
+    #[test]
+    fn ffr_triggers_at_the_crossing_is_held_and_ramped_back_exactly() {
+        let p = ffr();
+        let u = at(0.5);
+        let mut r = Run::new(p, &u);
+        r.held(1.0, u);
+        let rate = Inputs {
+            f_grid: -0.007,
+            ..Inputs::default()
+        };
+        r.to(1.84, u, rate);
+        assert_eq!(r.ffr, Ffr::Armed);
+        r.to(1.88, u.along(&rate, r.t - 1.0), rate);
+        let since = match r.ffr {
+            Ffr::Active { since } => since,
+            f => panic!("{f:?}"),
+        };
+        assert!((since - (1.0 + 0.006 / 0.007)).abs() < 1e-12, "{since}");
+        let low = u.along(&rate, 0.88);
+        let hold_end = since + 4.99;
+        for t in [2.0, 6.82, 6.86, 9.0, 11.82] {
+            r.held(t, low);
+            let s = r.signals(&low);
+            let closed = 0.2 * (1.0 - 0.2 * (r.t - hold_end)).min(1.0);
+            assert!((s.P_ffr - closed).abs() < 1e-15, "t {} {s:?}", r.t);
+            assert_eq!(s.P_star, 0.5 + s.P_ffr);
+        }
+        r.held(11.86, low);
+        let ended = hold_end + 5.0;
+        assert_eq!(r.ffr, Ffr::Spent { ended });
+        assert_eq!(r.signals(&low).P_ffr, 0.0);
+        // Still below the level when armed again, 20 s later: triggered again.
+        r.held(ended + 19.99, low);
+        assert_eq!(r.ffr, Ffr::Spent { ended });
+        r.held(ended + 20.02, low);
+        assert_eq!(
+            r.ffr,
+            Ffr::Active {
+                since: ended + 20.0
+            }
+        );
+    }
+
+    /// A start at or below the level is dispatch: no share, spent, armed
+    /// t_ffr_rearm later; a frequency that stays above the level triggers nothing.
+    #[test]
+    fn ffr_starts_spent_below_the_level_and_never_triggers_above_it() {
+        let p = ffr();
+        let low = Inputs {
+            f_grid: 0.994,
+            ..at(0.5)
+        };
+        let mut r = Run::new(p, &low);
+        assert_eq!((r.ffr, r.x[P_G]), (Ffr::Spent { ended: 0.0 }, 0.5));
+        let high = Inputs {
+            f_grid: 0.99401,
+            ..low
+        };
+        r.held(30.0, high);
+        assert_eq!(r.ffr, Ffr::Armed);
+        assert!((r.x[P_G] - 0.5).abs() < 1e-12, "{}", r.x[P_G]);
+        let t = r.t;
+        r.held(t + 0.02, low);
+        assert_eq!(r.ffr, Ffr::Active { since: t });
+    }
+
+    /// P_ffr = 0 is off: armed through a deep dip, no share, no events; a
+    /// set-point of -0.0 stays -0.0 (adding the idle share would make it +0.0).
+    #[test]
+    fn ffr_off_adds_nothing_not_even_the_sign_of_zero() {
+        let p = Params {
+            H_v: 4.0,
+            ..defaults()
+        };
+        let mut r = Run::new(p, &at(0.7));
+        r.held(
+            2.0,
+            Inputs {
+                f_grid: 0.97,
+                ..at(0.7)
+            },
+        );
+        assert_eq!(r.ffr, Ffr::Armed);
+        let u = Inputs {
+            f_grid: 1.01,
+            ..at(-0.0)
+        };
+        let s = Params { K_f: 0.0, ..p }.signals(&u, &[1.01, 0.0], f64::INFINITY, 0.0);
+        assert_eq!((s.P_ffr, s.P_star.to_bits()), (0.0, (-0.0f64).to_bits()));
     }
 }

@@ -6,9 +6,11 @@
 //! the turbine's capability `P_avail` and mechanical power `P_turbine`. The set-point gets a droop share on the
 //! frequency deviation (with a dead band), bounded by `P_avail` except for a
 //! timed boost, and a virtual inertia share on the filtered frequency's
-//! derivative, is limited by the rating and by a speed guard that takes the
-//! power down to the turbine's as the shaft slows towards `omega_trip`, and the drawn power `P_g` follows
-//! it through a rate-limited first-order lag; the grid receives `P_e = P_g`
+//! derivative, and, when the frequency falls to `f_ffr`, a fast frequency
+//! reserve (a step of `P_ffr`, held, then ramped back); it is limited by the
+//! rating and by a speed guard that takes the power down to the turbine's as
+//! the shaft slows towards `omega_trip`, and the drawn power `P_g` follows it
+//! through a rate-limited first-order lag; the grid receives `P_e = P_g`
 //! (lossless).
 //! The physics is in [`converter`]; every FMI rule is checked by the generic
 //! layer of the `vshp` crate, which this crate links without its hydropower
@@ -20,7 +22,7 @@ pub mod variables;
 
 pub use vshp::fmi2::vardef;
 
-use converter::{Boost, Inputs, Params, Signals, NX, P_G as X_P_G};
+use converter::{Boost, Ffr, Inputs, Params, Signals, NX, P_G as X_P_G};
 use vshp::fmi2::model::{FmuModel, Phase, StepStatus};
 use vshp::fmi2::vardef::VarDef;
 
@@ -44,9 +46,10 @@ pub struct Converter {
     rate: [f64; NU],
     anchor: [f64; NU],
     /// The state (filtered frequency, drawn power; the boost of the
-    /// capability bound), valid once initialised.
+    /// capability bound, the FFR), valid once initialised.
     x: [f64; NX],
     boost: Boost,
+    ffr: Ffr,
     time: f64,
     tolerance: f64,
     /// The integrator's step proposal, kept so a restored state continues bit for bit.
@@ -74,6 +77,11 @@ impl Converter {
             P_rate: v(P_RATE),
             t_boost: v(T_BOOST),
             P_rate_back: v(P_RATE_BACK),
+            P_ffr: v(P_FFR),
+            f_ffr: v(F_FFR),
+            t_ffr_hold: v(T_FFR_HOLD),
+            ffr_ramp: v(FFR_RAMP),
+            t_ffr_rearm: v(T_FFR_REARM),
         }
     }
 
@@ -110,19 +118,20 @@ impl Converter {
 
     /// The state: the running one, or before initialisation the equilibrium
     /// the start would take at the present values.
-    fn state(&self) -> ([f64; NX], Boost) {
+    fn state(&self) -> ([f64; NX], Boost, Ffr) {
         if self.initialised {
-            (self.x, self.boost)
+            (self.x, self.boost, self.ffr)
         } else {
             Self::params(&self.values).equilibrium(&self.inputs_at(self.time), self.time)
         }
     }
 
     fn signals(&self) -> (Signals, [f64; NX], Boost, Inputs) {
-        let (x, boost) = self.state();
+        let (x, boost, ffr) = self.state();
         let u = self.inputs_at(self.time);
         let p = Self::params(&self.values);
-        (p.signals(&u, &x, boost.cap(&p, self.time)), x, boost, u)
+        let (cap, share) = (boost.cap(&p, self.time), ffr.share(&p, self.time));
+        (p.signals(&u, &x, cap, share), x, boost, u)
     }
 
     /// Integrates over [t0, t1], inside which the inputs are smooth.
@@ -137,6 +146,7 @@ impl Converter {
             t1,
             &mut self.x,
             &mut self.boost,
+            &mut self.ffr,
             self.tolerance,
             &mut self.h_next,
         )
@@ -147,6 +157,8 @@ impl FmuModel for Converter {
     const VARIABLES: &'static [VarDef] = VARIABLES;
     const GUID: &'static str = env!("GENERATOR_GUID");
     const CAN_INTERPOLATE_INPUTS: bool = true;
+    /// 4: the FFR's state.
+    const STATE_VERSION: u32 = 4;
 
     fn new() -> Self {
         let mut values = [0.0; N];
@@ -159,6 +171,7 @@ impl FmuModel for Converter {
             anchor: [0.0; NU],
             x: [0.0; NX],
             boost: Boost::Armed,
+            ffr: Ffr::Armed,
             time: 0.0,
             tolerance: DEFAULT_TOLERANCE,
             h_next: 0.0,
@@ -175,6 +188,7 @@ impl FmuModel for Converter {
             P_STAR => s.P_star,
             P_DROOP => s.P_droop,
             P_INERTIA => s.P_inertia,
+            P_FFR_OUT => s.P_ffr,
             P_LIM => s.P_lim,
             F_M => x[converter::F_M],
             T_G => x[X_P_G] / u.omega.max(1e-6),
@@ -234,7 +248,7 @@ impl FmuModel for Converter {
     fn exit_initialization(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
         Self::params(&self.values).check()?;
         self.anchor = [self.time; NU];
-        (self.x, self.boost) = self.state();
+        (self.x, self.boost, self.ffr) = self.state();
         self.initialised = true;
         let (s, x, _, u) = self.signals();
         log(&format!(
@@ -255,14 +269,14 @@ impl FmuModel for Converter {
         }
         // Split the step at the built-in set-point step so that it lands exactly.
         let t_s = self.v(T_STEP);
-        let saved = (self.x, self.boost, self.h_next);
+        let saved = (self.x, self.boost, self.ffr, self.h_next);
         let result = if t < t_s - 1e-9 && t_s < t + h - 1e-9 {
             self.advance(t, t_s).and_then(|()| self.advance(t_s, t + h))
         } else {
             self.advance(t, t + h)
         };
         if let Err(e) = result {
-            (self.x, self.boost, self.h_next) = saved;
+            (self.x, self.boost, self.ffr, self.h_next) = saved;
             return Err(e);
         }
         self.time = t + h;
@@ -278,6 +292,7 @@ impl FmuModel for Converter {
             .chain(&self.anchor)
             .chain(&self.x)
             .chain(&boost_to_floats(&self.boost))
+            .chain(&ffr_to_floats(&self.ffr))
             .chain(&scalars)
         {
             out.extend_from_slice(&v.to_le_bytes());
@@ -286,7 +301,7 @@ impl FmuModel for Converter {
     }
 
     fn deserialize(bytes: &[u8]) -> Result<Self, String> {
-        const FLOATS: usize = N + NU + NU + NX + NB + 3;
+        const FLOATS: usize = N + NU + NU + NX + NB + NF + 3;
         if bytes.len() != 8 * FLOATS + 1 || bytes[8 * FLOATS] > 1 {
             return Err(format!(
                 "{} bytes, expected {} ending in 0 or 1",
@@ -319,6 +334,7 @@ impl FmuModel for Converter {
         }
         let b: [f64; NB] = std::array::from_fn(|_| rest.next().expect("counted"));
         c.boost = boost_from_floats(b)?;
+        c.ffr = ffr_from_floats(std::array::from_fn(|_| rest.next().expect("counted")))?;
         [c.time, c.tolerance, c.h_next] = std::array::from_fn(|_| rest.next().expect("counted"));
         if c.tolerance <= 0.0 {
             return Err(format!(
@@ -361,6 +377,28 @@ fn boost_from_floats(b: [f64; NB]) -> Result<Boost, String> {
         }),
         _ => Err(format!(
             "serialized boost {b:?} is not one of the converter's boost states"
+        )),
+    }
+}
+
+/// The FFR in the serialized state: a code and its time.
+const NF: usize = 2;
+
+fn ffr_to_floats(f: &Ffr) -> [f64; NF] {
+    match *f {
+        Ffr::Armed => [0.0; NF],
+        Ffr::Active { since } => [1.0, since],
+        Ffr::Spent { ended } => [2.0, ended],
+    }
+}
+
+fn ffr_from_floats(f: [f64; NF]) -> Result<Ffr, String> {
+    match f {
+        [0.0, _] => Ok(Ffr::Armed),
+        [1.0, since] => Ok(Ffr::Active { since }),
+        [2.0, ended] => Ok(Ffr::Spent { ended }),
+        _ => Err(format!(
+            "serialized FFR {f:?} is not one of the converter's FFR states"
         )),
     }
 }
@@ -423,6 +461,34 @@ mod tests {
             [0.5, 0.0, 0.0, 0.0],
         ] {
             assert!(boost_from_floats(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    /// Held, ramping back, spent, armed again (t_ffr_rearm 1 s): each round
+    /// trips; codes that are no FFR state are refused.
+    #[test]
+    fn the_ffr_round_trips_in_every_phase_and_garbage_is_refused() {
+        let mut c = Converter::new();
+        for (vr, v) in [(P_FFR, 0.1), (T_FFR_HOLD, 1.0), (T_FFR_REARM, 1.0)] {
+            c.set_real(vr, v, Phase::Setup).unwrap();
+        }
+        c.exit_initialization(&mut |_| {}).unwrap();
+        let mut codes = Vec::new();
+        for (t_end, f) in [(0.5, 0.99), (1.5, 0.99), (6.5, 1.0), (7.5, 1.0)] {
+            c.set_real(F_GRID, f, Phase::Stepping).unwrap();
+            let t0 = c.time;
+            for k in 0..((t_end - t0) / 0.02).round() as usize {
+                c.do_step(t0 + k as f64 * 0.02, 0.02, &mut |_| {}).unwrap();
+            }
+            let mut bytes = Vec::new();
+            c.serialize(&mut bytes);
+            assert_eq!(Converter::deserialize(&bytes).unwrap(), c);
+            codes.push(ffr_to_floats(&c.ffr)[0]);
+        }
+        // Held to 1 s, ramped back to 6 s, armed again at 7 s.
+        assert_eq!(codes, [1.0, 1.0, 2.0, 0.0]);
+        for bad in [[3.0, 0.0], [0.5, 1.0], [-1.0, 0.0]] {
+            assert!(ffr_from_floats(bad).is_err(), "{bad:?}");
         }
     }
 

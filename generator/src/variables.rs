@@ -68,6 +68,12 @@ pub const P_AVAIL: u32 = 25;
 pub const P_SUST: u32 = 26;
 pub const BOOST_REMAINING: u32 = 27;
 pub const P_TURBINE: u32 = 28;
+pub const P_FFR: u32 = 29;
+pub const F_FFR: u32 = 30;
+pub const T_FFR_HOLD: u32 = 31;
+pub const FFR_RAMP: u32 = 32;
+pub const T_FFR_REARM: u32 = 33;
+pub const P_FFR_OUT: u32 = 34;
 
 pub const VARIABLES: &[VarDef] = &[
     real(
@@ -251,7 +257,7 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Set-point P_sust + virtual inertia, before the power limits (pu)",
+        "Set-point P_sust + virtual inertia + FFR, before the power limits (pu)",
     ),
     real(
         "P_droop",
@@ -368,5 +374,68 @@ pub const VARIABLES: &[VarDef] = &[
         "The turbine's mechanical power (pu of P_R; connect to VSHP.P_m): the speed guard takes the \
          power down to it, within [0, P_max], not to zero, so the shaft stops decelerating at \
          omega_trip; the default 0 means unconnected (the guard down to zero)",
+    ),
+    // The fast frequency reserve, appended likewise.
+    real(
+        "P_ffr",
+        P_FFR,
+        Parameter,
+        Fixed,
+        Some(0.0),
+        (Some(0.0), Some(1.1)),
+        "1",
+        "Fast frequency reserve: the power step when f_grid falls to f_ffr (pu of P_R; 0 = off); \
+         like the virtual inertia not bounded by P_avail",
+    ),
+    real(
+        "f_ffr",
+        F_FFR,
+        Parameter,
+        Fixed,
+        Some(0.994),
+        (Some(0.9), Some(1.0)),
+        "1",
+        "Activation level of the FFR on the raw f_grid (pu; 0.994 = 49.7 Hz at 50 Hz)",
+    ),
+    real(
+        "t_ffr_hold",
+        T_FFR_HOLD,
+        Parameter,
+        Fixed,
+        Some(5.0),
+        (Some(0.0), Some(600.0)),
+        "s",
+        "Support duration of the FFR: P_ffr is held this long from the trigger",
+    ),
+    real(
+        "ffr_ramp",
+        FFR_RAMP,
+        Parameter,
+        Fixed,
+        Some(0.2),
+        (Some(1e-6), Some(100.0)),
+        "1/s",
+        "Deactivation rate of the FFR after the hold, as a fraction of P_ffr per second",
+    ),
+    real(
+        "t_ffr_rearm",
+        T_FFR_REARM,
+        Parameter,
+        Fixed,
+        Some(900.0),
+        (Some(0.0), Some(1e6)),
+        "s",
+        "Time from the end of the FFR's deactivation until it can trigger again",
+    ),
+    real(
+        "P_ffr_out",
+        P_FFR_OUT,
+        Output,
+        Continuous,
+        None,
+        (None, None),
+        "1",
+        "FFR share of the set-point: P_ffr from the trigger for t_ffr_hold, then ramped to 0 \
+         at ffr_ramp*P_ffr per second (pu)",
     ),
 ];

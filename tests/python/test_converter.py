@@ -1,8 +1,8 @@
 """Generator.fmu as the unit's converter (docs/model.md §13), alone through
 FMPy, against numbers worked out here from the control law: droop share,
 virtual inertia on a frequency ramp, the speed guard's formula, the
-capability bound and its boost, refusals; and the speed guard's floor with
-VSHP.fmu turning the shaft."""
+capability bound and its boost, the fast frequency reserve, refusals; and
+the speed guard's floor with VSHP.fmu turning the shaft."""
 
 import math
 import sys
@@ -206,20 +206,27 @@ def outputs(c):
     return [v.name for v in c.md.modelVariables if v.causality == "output"]
 
 
-def frequency_event(c):
-    """A dip at 0.5 %/s to 0.98 with the speed falling into the guard and
-    back: every output at every communication point."""
-    events = {1.0: ("f_grid", -0.005), 5.0: ("f_grid", 0.0), 2.0: ("omega", -0.03),
-              7.0: ("omega", 0.0), 10.0: ("omega", 0.03), 15.0: ("omega", 0.0)}
+def recorded(c, events, seconds):
+    """Every output at every communication point from 0 to `seconds`;
+    `events`: (time, "set" | "rate", input, value), applied before the step
+    from that time."""
     names = outputs(c)
     rows = [c.get(*names)]
-    for k in range(round(20.0 / DT)):
-        for t, (name, rate) in events.items():
+    for k in range(round(seconds / DT)):
+        for t, kind, name, value in events:
             if round(t / DT) == k:
-                c.set_rate(name, rate)
+                (c.set if kind == "set" else c.set_rate)(name, value)
         c.step(DT)
         rows.append(c.get(*names))
     return np.array(rows)
+
+
+def frequency_event(c):
+    """A dip at 0.5 %/s to 0.98 with the speed falling into the guard and
+    back: every output at every communication point."""
+    return recorded(c, [(1.0, "rate", "f_grid", -0.005), (5.0, "rate", "f_grid", 0.0),
+                        (2.0, "rate", "omega", -0.03), (7.0, "rate", "omega", 0.0),
+                        (10.0, "rate", "omega", 0.03), (15.0, "rate", "omega", 0.0)], 20.0)
 
 
 def test_a_large_p_avail_is_unconnected_bit_for_bit(converter):
@@ -243,30 +250,36 @@ def test_a_large_p_avail_is_unconnected_bit_for_bit(converter):
 P_REF, P_AVAIL, F_DIP, T_DIP = 0.7, 0.8, 0.99, 1.0   # 0.7 + 20*0.01 = 0.9: 0.1 above
 
 
-def boost_closed_form(t, t_boost=10.0, rate_back=0.2, T_p=0.1, P_rate=1.0):
-    """P_g after the frequency step at T_DIP: rate-limited at P_rate until the
-    lag's slope falls to it, then the lag towards 0.9; from the hold's end the
-    lag behind the target 0.9 - rate_back*tau, then behind the bound 0.8."""
-    tau = t - T_DIP
-    high = P_REF + 20 * (1 - F_DIP)
-    t_r = (high - P_REF - P_rate * T_p) / P_rate    # rate limit until (high - P_g)/T_p = P_rate
+def lag_closed_form(tau, base, high, hold, slope, low, T_p=0.1, P_rate=1.0):
+    """P_g, at `base` until tau = 0, behind a target that steps there to
+    `high` (more than P_rate*T_p above `base`), is held `hold`, then falls at
+    `slope` to `low`: rate-limited at P_rate until the lag's slope falls to
+    it, then the lag towards `high`; from the hold's end the lag behind the
+    ramp, then behind `low`."""
+    t_r = (high - base - P_rate * T_p) / P_rate    # rate limit until (high - P_g)/T_p = P_rate
     if tau <= 0:
-        return P_REF
+        return base
     if tau <= t_r:
-        return P_REF + P_rate * tau
-    if tau <= t_boost:
+        return base + P_rate * tau
+    if tau <= hold:
         return high - P_rate * T_p * math.exp(-(tau - t_r) / T_p)
-    at_end = high - P_rate * T_p * math.exp(-(t_boost - t_r) / T_p)
-    s = tau - t_boost
-    t_ramp = (high - P_AVAIL) / rate_back
+    at_end = high - P_rate * T_p * math.exp(-(hold - t_r) / T_p)
+    s = tau - hold
+    t_ramp = (high - low) / slope
 
     def ramp(s):
-        # Lag behind high - rate_back*s from at_end (dP_g/dt stays below P_rate).
-        return (high - rate_back * s + rate_back * T_p * (1 - math.exp(-s / T_p))
+        # Lag behind high - slope*s from at_end (dP_g/dt stays below P_rate).
+        return (high - slope * s + slope * T_p * (1 - math.exp(-s / T_p))
                 + (at_end - high) * math.exp(-s / T_p))
     if s <= t_ramp:
         return ramp(s)
-    return P_AVAIL + (ramp(t_ramp) - P_AVAIL) * math.exp(-(s - t_ramp) / T_p)
+    return low + (ramp(t_ramp) - low) * math.exp(-(s - t_ramp) / T_p)
+
+
+def boost_closed_form(t):
+    """P_g after the frequency step at T_DIP: the droop's 0.9 held for
+    t_boost = 10 s, then ramped back at 0.2 pu/s to the bound 0.8."""
+    return lag_closed_form(t - T_DIP, P_REF, P_REF + 20 * (1 - F_DIP), 10.0, 0.2, P_AVAIL)
 
 
 def test_droop_above_p_avail_is_held_for_t_boost_then_ramped_back(converter):
@@ -440,3 +453,168 @@ def test_guard_with_the_turbine_power_stops_the_shaft_at_omega_trip():
     assert omega.min() > 0.88, seen
     assert omega[-1] == pytest.approx(0.8 + 0.1 * P_m[-1] / 1.1, abs=1e-6), seen
     assert np.min(P_g - P_m) < -0.005, seen
+
+
+# The fast frequency reserve (docs/model.md §13, "Fast frequency reserve"): 0.2
+# pu with the droop off, held 4.99 s and ramped back at 20 % of it per second,
+# so that a trigger on the 20 ms grid has the hold's end and the ramp's end
+# inside steps.
+
+FFR = {"P_ref": 0.5, "K_f": 0.0, "P_ffr": 0.2, "t_ffr_hold": 4.99, "t_ffr_rearm": 20.0}
+HOLD, RAMP = 4.99, 0.2 * 0.2       # s, pu/s
+
+
+def ffr_share(t, t_trigger):
+    """P_ffr_out: 0 up to the trigger (a point there is read before the input
+    that triggers it is set), 0.2 for HOLD after it, then down at RAMP to 0."""
+    tau = t - t_trigger
+    return 0.0 if tau <= 0 else min(0.2, max(0.2 - RAMP * (tau - HOLD), 0.0))
+
+
+def test_ffr_steps_holds_and_ramps_back_and_p_e_follows_the_lag(converter):
+    """f_grid stepped to 0.99 at 1 s: P_ffr_out is 0.2 from there to 5.99 s,
+    then 0.2 - 0.04*(t - 5.99) down to 0 at 10.99 s (both inside steps), and
+    P_e is the rate-limited lag behind P_ref + P_ffr_out."""
+    c = converter(FFR)
+    run(c, 1.0)
+    c.set("f_grid", 0.99)
+    worst = 0.0
+    while c.t < 13.0 - 1e-9:
+        c.step(DT)
+        out, P_star, P_sust, P_e = c.get("P_ffr_out", "P_star", "P_sust", "P_e")
+        assert out == pytest.approx(ffr_share(c.t, 1.0), abs=1e-15), c.t
+        assert (P_star, P_sust) == pytest.approx((0.5 + out, 0.5), abs=1e-15), c.t
+        worst = max(worst, abs(P_e - lag_closed_form(c.t - 1.0, 0.5, 0.7, HOLD, RAMP, 0.5)))
+    assert worst < 1e-9
+
+
+def test_ffr_triggers_at_the_interpolated_crossing_of_a_ramp(converter):
+    """f_grid from 1 at -0.7 %/s from 0.7 s (to 2.8 s: on the 7 ms and the 20
+    ms grid) reaches 0.994 at 0.7 + 6/7 s, inside a step: the ramp back's
+    values put the trigger there to 1e-11 s, on 7 ms and 20 ms steps alike;
+    P_g follows the lag's closed form to 2e-8 (seen: 1.3e-8; the end of the
+    rate limit, 0.1 s after the step, is a kink left to the step-size
+    control, as after any step of the set-point)."""
+    t_cross = 0.7 + 0.006 / 0.007
+
+    def chopped(dt):
+        c = converter(FFR)
+        plan, every, rows = {round(0.7 / dt): -0.007, round(2.8 / dt): 0.0}, round(0.14 / dt), []
+        for k in range(round(13.02 / dt)):
+            if k in plan:
+                c.set_rate("f_grid", plan[k])
+            c.step(dt)
+            if (k + 1) % every == 0:
+                rows.append([c.t, *c.get("P_ffr_out", "P_g")])
+        return np.array(rows)
+
+    for dt in (DT, 0.007):
+        t, out, P_g = chopped(dt).T
+        assert np.max(np.abs(out - [ffr_share(x, t_cross) for x in t])) < 1e-15
+        ramping = (out > 0) & (out < 0.2)
+        assert ramping.sum() > 30
+        t_trigger = t[ramping] - HOLD - (0.2 - out[ramping]) / RAMP
+        assert np.max(np.abs(t_trigger - t_cross)) < 1e-11
+        closed = [lag_closed_form(x - t_cross, 0.5, 0.7, HOLD, RAMP, 0.5) for x in t]
+        assert np.max(np.abs(P_g - closed)) < 2e-8
+
+
+def test_ffr_does_not_trigger_above_f_ffr_and_does_at_it(converter):
+    """A ramp that stops 1e-4 above the level, then a step to 1e-5 above it:
+    every output the same bits as with the reserve off; a step to the level
+    itself triggers it."""
+    events = [(1.0, "rate", "f_grid", -0.005), (2.18, "rate", "f_grid", 0.0),
+              (4.0, "set", "f_grid", 0.99401)]
+    c = converter({**FFR, "H_v": 3.0})
+    names, on = outputs(c), recorded(c, events, 10.0)
+    off = recorded(converter({**FFR, "H_v": 3.0, "P_ffr": 0.0}), events, 10.0)
+    assert on[:, names.index("f_m")].min() < 0.99402
+    assert on.view(np.uint64).tolist() == off.view(np.uint64).tolist()
+    at = recorded(converter(FFR), [(1.0, "set", "f_grid", 0.994)], 2.0)
+    assert at[round(1.0 / DT) + 1, names.index("P_ffr_out")] == 0.2
+
+
+def test_ffr_is_not_re_triggered_before_t_ffr_rearm(converter):
+    """Triggered at 1 s, back to 0 at 10.99 s; a second dip at 20 s gets
+    nothing until the reserve is armed again at 30.99 s (inside a step),
+    where the frequency still below the level triggers it."""
+    events = [(1.0, "set", "f_grid", 0.99), (12.0, "set", "f_grid", 1.0),
+              (20.0, "set", "f_grid", 0.99)]
+    c = converter(FFR)
+    out = recorded(c, events, 40.0)[:, outputs(c).index("P_ffr_out")]
+    t = DT * np.arange(len(out))
+    closed = [ffr_share(x, 1.0) + ffr_share(x, 30.99) for x in t]
+    assert np.max(np.abs(out - closed)) < 1e-12
+    assert out[(t > 11.0) & (t < 30.99)].max() == 0.0
+    assert out[(t > 31.0) & (t < 35.98)].min() == 0.2
+
+
+@pytest.mark.parametrize("start, P_g", [
+    ({"P_avail": 0.5}, 0.7),                   # above P_avail: inertial support
+    ({"P_avail": 0.5, "P_max": 0.65}, 0.65),   # but within the rating
+    ({"omega": 0.85}, 0.55),                   # and the speed guard, 1.1*0.5
+])
+def test_ffr_passes_above_p_avail_but_not_the_limits(converter, start, P_g):
+    c = converter({**FFR, **start})
+    c.set("f_grid", 0.99)
+    run(c, 3.0)
+    assert c.get("P_star", "P_sust") == pytest.approx([0.7, 0.5], abs=1e-15)
+    assert c.get("P_g") == pytest.approx([P_g], abs=1e-9)
+
+
+def test_state_restore_in_the_ffr_hold_continues_bit_for_bit(converter):
+    """Saved in the hold, the restored instance gives the same bits across the
+    hold's end, the ramp back and its end."""
+    c = converter(FFR)
+    c.set("f_grid", 0.99)
+    run(c, 3.0)
+    state = c.fmu.serializeFMUstate(c.fmu.getFMUstate())
+    t0 = c.t
+    names = outputs(c)
+    rows = []
+    for _ in range(round(9.0 / DT)):
+        c.step(DT)
+        rows.append(c.get(*names))
+    assert rows[-1][names.index("P_ffr_out")] == 0.0
+    c.fmu.setFMUstate(c.fmu.deSerializeFMUstate(state))
+    c.t = t0
+    assert c.get("P_ffr_out") == [0.2]
+    for row in rows:
+        c.step(DT)
+        assert c.get(*names) == row
+
+
+@pytest.mark.parametrize("name, value, words", [
+    ("P_ffr", 1.2, ["P_ffr = 1.2", "[0, 1.1]"]),
+    ("P_ffr", -0.1, ["P_ffr = -0.1", "[0, 1.1]"]),
+    ("f_ffr", 0.85, ["f_ffr = 0.85", "[0.9, 1]"]),
+    ("f_ffr", 1.01, ["f_ffr = 1.01", "[0.9, 1]"]),
+    ("t_ffr_hold", -1.0, ["t_ffr_hold = -1", "[0, 600]"]),
+    ("ffr_ramp", 0.0, ["ffr_ramp = 0", "[0.000001, 100]"]),
+    ("t_ffr_rearm", -5.0, ["t_ffr_rearm = -5", "[0, 1000000]"]),
+    ("t_ffr_rearm", float("nan"), ["t_ffr_rearm = NaN", "not a finite number"]),
+])
+def test_bad_ffr_parameters_are_refused_and_change_nothing(unzipped, converter, name, value,
+                                                          words):
+    """In initialisation mode: fmi2Error naming the variable, value and range,
+    the value kept; between steps the fixed parameters cannot be set at all."""
+    md = read_model_description(str(cc.GENERATOR))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2SlaveLogged(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="Generator",
+                        instanceName="ffr")
+    s.instantiate(loggingOn=True)
+    try:
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        before = s.getReal([vr[name]])
+        with pytest.raises(FMICallException) as e:
+            s.setReal([vr[name]], [value])
+        assert e.value.status == ERROR
+        for w in words:
+            assert w in s.last_message(), f"{w!r} not in {s.last_message()!r}"
+        assert s.getReal([vr[name]]) == before
+    finally:
+        s.freeInstance()
+    c = converter(FFR)
+    run(c, 0.1)
+    refused(c, lambda: c.set(name, 0.5), f"{name} (parameter, fixed) cannot be set")

@@ -1,6 +1,7 @@
 """Bit-for-bit comparison of two builds of Generator.fmu at their common
-interface: frequency events with droop, virtual inertia and the speed guard
-acting (input ramps through fmi2SetRealInputDerivatives and steps through
+interface: frequency events with droop, virtual inertia, the speed guard and
+the boost above P_avail acting, the frequency below the FFR's default level
+0.994 inside steps (input ramps through fmi2SetRealInputDerivatives and steps through
 fmi2SetReal), every common output at every communication point. Inputs the
 old build lacks keep their defaults in the new one. Prints the largest
 difference; exits 1 if any output is not the same bits.
@@ -29,6 +30,12 @@ EVENTS = {
         [(1.0, "set", "f_grid", 0.99), (6.0, "set", "omega", 0.85),
          (9.0, "set", "f_grid", 1.004), (12.0, "set", "P_ref", 1.2),
          (15.0, "set", "omega", 1.0), (20.0, "set", "f_grid", 0.97)],
+    ),
+    # The boost from 4.846 s and 0.994 crossed at 5.615 s, both inside steps.
+    "boost_and_a_ramp_through_the_ffr_level": (
+        {"P_ref": 0.7, "P_avail": 0.8, "H_v": 2.0, "t_boost": 5.0},
+        [(1.0, "rate", "f_grid", -0.0013), (9.0, "rate", "f_grid", 0.0),
+         (20.0, "set", "f_grid", 1.0)],
     ),
 }
 

@@ -90,20 +90,29 @@ valgrind: venv fmu
 paper: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
 
-# Grid study (docs/grid-study.md): ANDES's IEEE 14-bus system with the variable
-# speed unit (Generator.fmu as the converter + VSHP.fmu), the conventional unit (GENROU
-# + HYGOV) and the plant at fixed speed at bus 8; the core set, the sweeps, the
-# overloads, the effective inertia, the unit's capability, the checks and the HELICS
-# variant. Summary in results/grid/, figures in docs/figures/grid/. About 35 minutes on
-# a 2-core machine; GRID_JOBS runs at a time (default: cores).
-.PHONY: grid grid-subset
-grid: venv fmu
+# Grid study, both systems. IEEE 14-bus (docs/grid-study.md): the variable speed unit
+# (Generator.fmu as the converter + VSHP.fmu), the conventional unit (GENROU + HYGOV)
+# and the plant at fixed speed at bus 8; the core set, the sweeps, the overloads, the
+# effective inertia, the unit's capability, the checks and the HELICS variant. Nordic
+# 44 at 50 Hz (docs/grid-study-50hz.md): the same units in the trip, the frequency
+# reserves (FFR, FCR-D) with their capacity searches, best efficiency, the K_f x H_v
+# and T_f sweeps, the system's checks. Summary in results/grid/, figures in
+# docs/figures/grid/. About 35 + 40 minutes on a 2-core machine (the docs say what was
+# measured); GRID_JOBS runs at a time (default: cores).
+.PHONY: grid grid-subset grid-ieee14 grid-nordic44
+grid: grid-ieee14 grid-nordic44
+
+grid-ieee14: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
+
+grid-nordic44: venv fmu
+	PYTHONPATH=analysis $(PY) -m vshp_grid study50 --out results/grid --figures docs/figures/grid/nordic44 --doc docs/grid-study-50hz.md
 
 # The representative subset CI runs (every unit and event once, shortened; the same
 # checks and report), into target/grid-subset/ so the committed study is untouched.
 grid-subset: venv fmu
 	PYTHONPATH=analysis $(PY) -m vshp_grid study --subset --out target/grid-subset/results --figures target/grid-subset/figures --doc target/grid-subset/grid-study.md
+	PYTHONPATH=analysis $(PY) -m vshp_grid study50 --subset --out target/grid-subset/results --figures target/grid-subset/figures/nordic44 --doc target/grid-subset/grid-study-50hz.md
 
 # The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
 # whose pytest run covers the same FMU functions): the best-efficiency figure

@@ -29,6 +29,17 @@ def main(argv=None):
     w.add_argument("--out", default="results/grid")
     w.add_argument("--figures", default="docs/figures/grid")
     w.add_argument("--doc", default="docs/grid-study.md")
+    n = sub.add_parser("study50", help="the 50 Hz system's study (Nordic 44): runs, "
+                       "reserves, best efficiency, sweeps, checks; summary, figures and doc")
+    n.add_argument("--out", default="results/grid")
+    n.add_argument("--figures", default="docs/figures/grid/nordic44")
+    n.add_argument("--doc", default="docs/grid-study-50hz.md")
+    n.add_argument("--subset", action="store_true")
+    n.add_argument("--jobs", type=int, default=None)
+    n2 = sub.add_parser("report50", help="the 50 Hz system's doc again from its results")
+    n2.add_argument("--out", default="results/grid")
+    n2.add_argument("--figures", default="docs/figures/grid/nordic44")
+    n2.add_argument("--doc", default="docs/grid-study-50hz.md")
     r = sub.add_parser("run", help="one run; its metrics as JSON")
     r.add_argument("--unit", default="vshp", choices=master.UNITS)
     r.add_argument("--turbine-model", type=int, default=1, choices=list(master.TURBINE_MODELS))
@@ -40,6 +51,12 @@ def main(argv=None):
     r.add_argument("--t-end", type=float, default=master.T_END)
     args = p.parse_args(argv)
 
+    if args.cmd == "report50":
+        from . import report50, study50
+
+        data = study50.load(pathlib.Path(args.out) / study50.SYSTEM)
+        report50.write_all(data, args.out, args.doc, args.figures)
+        return
     if args.cmd == "report":
         results, h_eff, c, cap = study.load(args.out)
         rows = study.write_summary(args.out, results, h_eff)
@@ -48,6 +65,14 @@ def main(argv=None):
     missing = missing_fmus()
     if missing:
         sys.exit(f"missing {', '.join(map(str, missing))}: run `cargo build --release`")
+    if args.cmd == "study50":
+        from . import report50, study50
+
+        data = study50.run(not args.subset, args.jobs)
+        study50.save(pathlib.Path(args.out) / study50.SYSTEM, data)
+        report50.write_all(data, args.out, args.doc, args.figures)
+        print(f"50 Hz study: {args.out}/{study50.SYSTEM}, {args.doc}", file=sys.stderr)
+        return
     if args.cmd == "run":
         res = master.run(master.Spec(args.unit, args.turbine_model, args.support, args.event,
                                      T_a=args.T_a, p0=args.p0, t_end=args.t_end))

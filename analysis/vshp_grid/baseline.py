@@ -46,12 +46,13 @@ def hygov_parameters(p0, r=None, p=PLANT) -> dict:
                 Tw=p["T_w"], At=p["A_t"], qNL=p["q_nl"], Dt=p["D_t"])
 
 
-def hygov_response(par: dict, p0, t, omega, k_i=1.0, gate=False):
+def hygov_response(par: dict, p0, t, omega, k_i=1.0, gate=False, aux=None):
     """HYGOV's mechanical power for the speed trace `omega(t)` (callable), by scipy
     on ANDES 2.0.0's HYGOV equations (andes/models/governor/hygov.py): an
     implementation of its own, to check the mapping without ANDES. `k_i` is the
     integral gain (ANDES's: 1/s); another value shows what that gain alone does.
-    With `gate`, (power, gate) are returned."""
+    With `gate`, (power, gate) are returned; `aux(t)` is HYGOV's auxiliary input
+    (added to the reference, in the speed error's units)."""
     g0 = opening(p0)
     pref = par["R"] * g0
     gr = 1.0 / par["r"]
@@ -60,7 +61,7 @@ def hygov_response(par: dict, p0, t, omega, k_i=1.0, gate=False):
         lg, c, g, q = x
         wd = omega(tt) - 1.0
         dg = c + gr * lg
-        pd = -wd + pref - par["R"] * dg
+        pd = -wd + pref + (0.0 if aux is None else aux(tt)) - par["R"] * dg
         d_c = np.clip(k_i * lg, -par["VELM"] - gr * lg, par["VELM"] - gr * lg)
         if (c >= par["GMAX"] and d_c > 0) or (c <= par["GMIN"] and d_c < 0):
             d_c = 0.0

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import baseline, master
-from .grid import F_N, andes_alone
+from .grid import andes_alone
 
 # What the checks must meet (docs/grid-study.md states them with the results).
 BOUNDS = {"drift_pu": 1e-6, "andes_alone_pu": 2e-4, "energy_relative": 1e-4,
@@ -46,7 +46,8 @@ def drift(r) -> dict:
 def andes_alone_difference(r, tstep=None) -> float:
     """Largest |f_coi difference| (pu) between a run and ANDES alone (its own time step,
     one uninterrupted run), interpolated to the run's communication points."""
-    t, f = andes_alone(float(r.data["t"][-1]), r.spec.p0, r.spec.event_obj(), tstep=tstep)
+    t, f = andes_alone(float(r.data["t"][-1]), r.spec.p0, r.spec.event_obj(), tstep=tstep,
+                       system=r.spec.grid_system())
     return float(np.abs(np.interp(r.data["t"], t, f) - r.data["f_coi"]).max())
 
 
@@ -64,7 +65,7 @@ def steady_droop(r) -> dict:
     d = r.data
     df = d["f_bus8"][-1] - 1.0
     dp = d["P_inj"][-1] - d["P_inj"][0]
-    out = {"key": r.spec.key(), "f_end_hz": float(d["f_coi"][-1] * F_N),
+    out = {"key": r.spec.key(), "f_end_hz": float(d["f_coi"][-1] * r.spec.grid_system().f_n),
            "K_pu": float(-dp / df) if df != 0 else None,
            "dP_pu": float(dp), "dg_pu": float(d["g"][-1] - d["g"][0])}
     if out["dg_pu"] != 0:
@@ -107,16 +108,17 @@ def all_checks(results, aux, h_eff, none_load_key) -> dict:
         if r.spec.event == "trip":
             pairs.setdefault(r.spec.unit, {})[r.spec.dt] = r
     c["coupling"] = {u: coupling(p[0.01], p[0.02]) for u, p in pairs.items()}
+    f_n = next(iter(results.values())).spec.grid_system().f_n if results else None
     droop = _core(results, "vshp", "trip", turbine_model=1, support="droop")
     b0 = _core(results, "B0", "trip")
     b1 = _core(results, "B1", "trip")
     if droop and b0:
         c["droop_vs_b0"] = {"vshp": steady_droop(droop), "B0": steady_droop(b0),
                             "difference_hz": abs(droop.data["f_coi"][-1]
-                                                 - b0.data["f_coi"][-1]) * F_N}
+                                                 - b0.data["f_coi"][-1]) * f_n}
     if b1 and b0:
         c["b1_vs_b0"] = {"B1": steady_droop(b1), "B0": steady_droop(b0),
-                         "difference_hz": abs(b1.data["f_coi"][-1] - b0.data["f_coi"][-1]) * F_N}
+                         "difference_hz": abs(b1.data["f_coi"][-1] - b0.data["f_coi"][-1]) * f_n}
     if b0 and b0.spec.key() in h_eff:
         c["h_eff_of_b0"] = {"H_eff_s": h_eff[b0.spec.key()][0], "H_s": b0.spec.T_a / 2}
     beyond = [r for r in results.values() if r.spec.support == "overload_beyond"]

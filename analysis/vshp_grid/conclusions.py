@@ -25,7 +25,9 @@ def within_capability(row) -> bool:
 
 
 def _match(row, other):
-    return all(row[k] == other[k] for k in ("case", "event", "T_a", "p0", "dt"))
+    return all(row.get(k) == other.get(k) for k in
+               ("case", "event", "T_a", "p0", "dt", "system", "converter", "h_0",
+                "speed_reference", "ffr_capacity_pu"))
 
 
 def model_differences(rows) -> list[dict]:

@@ -19,11 +19,14 @@ system base, so unit pu = system pu) and dispatched at `p0`:
 from __future__ import annotations
 
 import logging
+import pathlib
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+# Generated files (the merged Nordic 44 case).
+ROOT_TARGET = pathlib.Path(__file__).resolve().parents[2] / "target"
 CONVERTER_CASE = "ieee14/ieee14_solar.xlsx"
 MACHINE_CASE = "ieee14/ieee14_full.xlsx"
 F_N = 60.0          # Hz
@@ -163,9 +166,9 @@ class Grid:
         self.f_n, self._pu = system.f_n, S_H / system.s_base
         machine = isinstance(unit, Machine)
         ss = system.load(andes, machine)
+        system.prepare(ss, unit)
         ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=system.unit_bus, Tf=0.02, Tw=0.02,
                                fn=system.f_n))
-        system.prepare(ss, unit)
         if machine:
             self._add_governor(ss, unit, system.unit_genrou)
         if event is not None:
@@ -203,7 +206,8 @@ class Grid:
         # Addresses of the dynamic-only variables exist from TDS.init on.
         self._f_addr = ss.BusFreq.f.a[list(ss.BusFreq.idx.v).index(UNIT_BUSFREQ)]
         self._omega_addr = np.array(ss.GENROU.omega.a)
-        self.M = np.array(ss.GENROU.M.v, dtype=float) * np.array(ss.GENROU.Sn.v, dtype=float)
+        # The machines' M on the system base (ANDES converts it at setup).
+        self.M = np.array(ss.GENROU.M.v, dtype=float)
         if machine:
             k = list(ss.GENROU.idx.v).index(system.unit_genrou)
             self._pe_addr = ss.GENROU.Pe.a[k]
@@ -219,7 +223,8 @@ class Grid:
 
     @staticmethod
     def _add_governor(ss, unit: Machine, syn):
-        """The unit machine's governor."""
+        """The unit machine's governor. (ANDES's HYGOV holds gate, flow and power in
+        the system base: hygov_outputs converts them back.)"""
         if unit.governor == "hygov":
             ss.add("HYGOV", dict(idx=UNIT_GOV, syn=syn, **unit.hygov))
         elif unit.governor == "paux":
@@ -249,7 +254,11 @@ class Grid:
     def set_mechanical_power(self, p):
         """The bus-8 machine's mechanical power (pu of S_h) through its pass-through
         governor: `paux0` is what it adds to the dispatch."""
-        self._gov.paux0.v[self._gov_k] = (p - self.p0) * self._pu
+        self.set_governor_aux((p - self.p0) * self._pu)
+
+    def set_governor_aux(self, paux):
+        """The unit machine's governor's auxiliary input `paux0` (its own units)."""
+        self._gov.paux0.v[self._gov_k] = paux
 
     def unit_frequency(self):
         """Frequency measured at the unit's bus (pu), what the converter sees."""
@@ -268,15 +277,16 @@ class Grid:
         return float(v[var.a[self._gov_k]])
 
     def hygov_outputs(self) -> dict:
-        """The conventional unit's speed, mechanical power, gate, flow and head (pu),
-        named as VSHP's outputs."""
+        """The conventional unit's speed, mechanical power, gate, flow and head (pu of
+        its own rating), named as VSHP's outputs."""
         gov = self._gov
         return {"omega": self.machine_speed(), "P_m": self._var(gov.pout) / self._pu,
-                "g": self._var(gov.LAG_y), "q": self._var(gov.q_y), "h": self._var(gov.h)}
+                "g": self._var(gov.LAG_y) / self._pu, "q": self._var(gov.q_y) / self._pu,
+                "h": self._var(gov.h)}
 
     def coi_frequency(self):
         """Centre-of-inertia frequency (pu): the speeds of the machines in service
-        weighted by their inertia M*S_n (a tripped machine leaves the sum)."""
+        weighted by their M on the system base (a tripped machine leaves the sum)."""
         w = self.M * np.asarray(self.ss.GENROU.u.v, dtype=float)
         return float(w @ np.asarray(self.ss.dae.x[self._omega_addr]) / w.sum())
 
@@ -285,11 +295,11 @@ class Grid:
         return self.coi_frequency(), self.unit_frequency(), self.unit_power()
 
 
-def andes_alone(t_end=60.0, p0=0.6, event: Event | None = None, tstep=None):
+def andes_alone(t_end=60.0, p0=0.6, event: Event | None = None, tstep=None, system=None):
     """The converter grid without any master: one uninterrupted ANDES run with its own
     time step (default 1/30 s), the converter holding its power-flow set-point.
     Returns (t, f_coi) at every ANDES step."""
-    grid = Grid(Converter(), p0, event)
+    grid = Grid(Converter(), p0, event, system=system)
     ss = grid.ss
     ss.TDS.config.tstep = tstep or 1.0 / 30.0
     ss.TDS.config.save_every = 1
@@ -299,4 +309,9 @@ def andes_alone(t_end=60.0, p0=0.6, event: Event | None = None, tstep=None):
         raise RuntimeError(f"ANDES stopped at t = {float(ss.dae.t)}")
     t = np.asarray(ss.dae.ts.t, dtype=float)
     w = np.asarray(ss.dae.ts.x, dtype=float)[:, grid._omega_addr]
-    return t, w @ grid.M / grid.M.sum()
+    # As Grid.coi_frequency: a tripped machine leaves the sum at the trip.
+    after = grid.M * np.asarray(ss.GENROU.u.v, dtype=float)
+    f_all, f_after = w @ grid.M / grid.M.sum(), w @ after / after.sum()
+    if event is None or event.kind != "trip":
+        return t, f_all
+    return t, np.where(t < event.t, f_all, f_after)

@@ -28,7 +28,7 @@ from fmpy.fmi1 import FMICallException
 from vshp_analysis.fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
 
 from . import baseline
-from .grid import F_N, Converter, Event, Grid, Machine
+from .grid import IEEE14, Converter, Event, Grid, Machine
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit, UnitConfig
 
 DT = 0.02
@@ -57,8 +57,11 @@ T_F_INERTIA = 0.2
 K_F_OVERLOAD = 100.0
 
 
-def converter_setup(support: str, T_a: float) -> tuple[dict, bool]:
-    """(converter parameters, P_avail connected) of a support case."""
+def converter_setup(support: str, T_a: float, ffr: float = 0.0) -> tuple[dict, bool]:
+    """(converter parameters, P_avail connected) of a support case; `ffr` is the
+    capacity of the FFR case (pu)."""
+    if support == "ffr":
+        return {"K_f": 0.0, "H_v": 0.0, "P_ffr": ffr, "t_ffr_hold": FFR_HOLD_S}, True
     if support == "none":
         return {"K_f": 0.0, "H_v": 0.0}, True
     if support == "droop":
@@ -75,6 +78,27 @@ def converter_setup(support: str, T_a: float) -> tuple[dict, bool]:
 
 
 SUPPORTS = ("none", "droop", "droop_inertia")
+# The FFR's hold from its trigger: the product's 5 s at full power plus up to 1 s of
+# activation.
+FFR_HOLD_S = 6.0
+
+
+SYSTEMS = ("ieee14", "nordic44")
+
+
+def system_class(name: str):
+    """The power system of the study called `name`."""
+    if name == "ieee14":
+        return IEEE14
+    if name == "nordic44":
+        from .nordic44 import Nordic44
+
+        return Nordic44
+    raise ValueError(f"unknown system {name!r}")
+
+
+def system_events(system: str) -> dict:
+    return EVENTS if system == "ieee14" else system_class(system).EVENTS
 OVERLOADS = ("overload_capability", "overload_beyond")
 
 
@@ -92,18 +116,29 @@ class Spec:
     t_end: float = T_END
     dt: float = DT
     plant: tuple = ()          # further VSHP parameters, as (name, value) pairs
+    system: str = "ieee14"
+    conv: tuple = ()           # converter parameters over the support case's
+    ffr: float = 0.0           # FFR capacity (pu): the converter's, or B0's relay
 
     def key(self) -> str:
         unit = (f"vshp-{TURBINE_MODELS[self.turbine_model].lower()}-{self.support}"
                 if self.unit == "vshp" else
                 f"B1-{TURBINE_MODELS[self.turbine_model].lower()}" if self.unit == "B1"
                 else "B0")
-        extra = "".join(f"-{k}{v:g}" for k, v in self.plant)
-        return (f"{unit}-{self.event or 'undisturbed'}-Ta{self.T_a:g}-P{self.p0:g}"
+        extra = "".join(f"-{k}{v:g}" for k, v in self.plant + self.conv)
+        extra += f"-ffr{self.ffr:.6g}" if self.ffr else ""
+        prefix = "" if self.system == "ieee14" else f"{self.system}-"
+        return (f"{prefix}{unit}-{self.event or 'undisturbed'}-Ta{self.T_a:g}-P{self.p0:g}"
                 f"-dt{1e3 * self.dt:g}ms-{self.t_end:g}s{extra}")
 
     def event_obj(self) -> Event | None:
-        return None if self.event is None else EVENTS[self.event]
+        return None if self.event is None else system_events(self.system)[self.event]
+
+    def grid_system(self):
+        return system_class(self.system)()
+
+    def grid(self, unit) -> Grid:
+        return Grid(unit, self.p0, self.event_obj(), self.dt, self.grid_system())
 
 
 GRID_COLUMNS = ["f_coi", "f_bus8", "P_inj"]
@@ -157,7 +192,8 @@ def governor_gains(T_a: float) -> dict:
 
 
 def unit_config(spec: Spec) -> UnitConfig:
-    conv, capability = converter_setup(spec.support, spec.T_a)
+    conv, capability = converter_setup(spec.support, spec.T_a, spec.ffr)
+    conv.update(spec.conv)
     plant = {"T_a": spec.T_a, **governor_gains(spec.T_a), **dict(spec.plant)}
     return UnitConfig(turbine_model=spec.turbine_model, p0=spec.p0, converter=conv,
                       plant=plant, capability=capability)
@@ -182,7 +218,7 @@ def _grid_only(grid: Grid, rec: Recorder, k0: int, n: int, dt: float, outputs=di
 def _run_vshp(spec: Spec):
     cfg = unit_config(spec)
     dt, n = spec.dt, round(spec.t_end / spec.dt)
-    grid = Grid(Converter(), spec.p0, spec.event_obj(), dt)
+    grid = spec.grid(Converter())
     rec = Recorder()
     t_unit = t_grid = 0.0
     with Unit(cfg, f0=grid.unit_frequency()) as unit:
@@ -217,13 +253,40 @@ def _run_vshp(spec: Spec):
 
 def _run_b0(spec: Spec):
     dt, n = spec.dt, round(spec.t_end / spec.dt)
-    grid = Grid(Machine(spec.T_a, "hygov", baseline.hygov_parameters(spec.p0)), spec.p0,
-                spec.event_obj(), dt)
+    par = baseline.hygov_parameters(spec.p0)
+    grid = spec.grid(Machine(spec.T_a, "hygov", par))
     rec = Recorder()
     rec.add(0.0, grid.sample(), grid.hygov_outputs())
     a = time.perf_counter()
-    _grid_only(grid, rec, 0, n, dt, grid.hygov_outputs)
+    if spec.ffr:
+        # FFR from a conventional unit: a relay at the bus steps its load reference
+        # (HYGOV's paux, on the gate: R/A_t per pu of power) by the capacity.
+        relay = FFRRelay(spec.ffr)
+        for k in range(n):
+            grid.set_governor_aux(par["R"] / par["At"] * relay(k * dt, grid.unit_frequency()))
+            grid.step((k + 1) * dt)
+            rec.add((k + 1) * dt, grid.sample(), grid.hygov_outputs())
+    else:
+        _grid_only(grid, rec, 0, n, dt, grid.hygov_outputs)
     return rec, None, {"grid_s": time.perf_counter() - a}
+
+
+class FFRRelay:
+    """The FFR schedule (the converter's, docs/model.md §13) sampled at communication
+    points: triggered at the first point where the frequency is at or below the
+    activation level, the capacity held, then ramped back."""
+
+    def __init__(self, capacity, f_level=0.994, hold=FFR_HOLD_S, ramp=0.2):
+        self.capacity, self.level, self.hold, self.ramp = capacity, f_level, hold, ramp
+        self.t_on = None
+
+    def __call__(self, t, f_pu) -> float:
+        if self.t_on is None and f_pu <= self.level:
+            self.t_on = t
+        if self.t_on is None:
+            return 0.0
+        late = t - self.t_on - self.hold
+        return self.capacity * float(np.clip(1.0 - self.ramp * late, 0.0, 1.0))
 
 
 def b1_plant(spec: Spec) -> dict:
@@ -237,7 +300,7 @@ def b1_plant(spec: Spec) -> dict:
 
 def _run_b1(spec: Spec):
     dt, n = spec.dt, round(spec.t_end / spec.dt)
-    grid = Grid(Machine(spec.T_a, "paux"), spec.p0, spec.event_obj(), dt)
+    grid = spec.grid(Machine(spec.T_a, "paux"))
     rec = Recorder()
     names = [k for k in PLANT_OUTPUTS]
     t_unit = t_grid = 0.0
@@ -370,14 +433,18 @@ def _nan_or(x):
 
 def metrics(r: Result) -> dict:
     d, s = r.data, r.spec
-    t, f_hz = d["t"], d["f_coi"] * F_N
+    f_n = s.grid_system().f_n
+    t, f_hz = d["t"], d["f_coi"] * f_n
     te = r.t_event
     k_n = int(np.argmin(f_hz))
     dip = dips(t, f_hz, k_n)[1]
     omega = d["omega"]
     below = np.nonzero(omega < OMEGA_GUARD)[0]
+    plant = dict(s.plant)
     row = {
         "key": s.key(),
+        "system": s.system,
+        "f_nominal_hz": f_n,
         "unit": s.unit,
         "turbine_model": s.turbine_model if s.unit != "B0" else None,
         "turbine": TURBINE_MODELS[s.turbine_model] if s.unit != "B0" else "HYGOV",
@@ -386,6 +453,10 @@ def metrics(r: Result) -> dict:
         "T_a": s.T_a,
         "p0": s.p0,
         "dt": s.dt,
+        "speed_reference": int(plant.get("speed_reference", 1)) if s.unit != "B0" else None,
+        "h_0": float(plant.get("h_0", 1.0)),
+        "converter": dict(s.conv) or None,
+        "ffr_capacity_pu": s.ffr or None,
         "nadir_hz": float(f_hz[k_n]),
         "t_nadir_s": float(t[k_n]),
         "rocof_hz_s": rocof(t, f_hz, te),

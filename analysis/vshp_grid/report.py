@@ -373,7 +373,10 @@ def write_doc(path, rows, c, cap, fig_dir):
           f"{'' if full else ' (the representative subset CI runs, not the full study)'}. Data: "
           "`results/grid/summary.json` (one object per run), `checks.json`, `capability.json`, "
           "a CSV per run. Every statement below is computed from those numbers; the "
-          "conclusions come from the criteria in `analysis/vshp_grid/conclusions.py`.\n\n")
+          "conclusions come from the criteria in `analysis/vshp_grid/conclusions.py`. The "
+          "same unit in a 50 Hz hydro-dominated system (Nordic 44), with the frequency-"
+          "reserve products it would be sold for, best efficiency operation and the K_f x "
+          "H_v sweeps: [grid-study-50hz.md](grid-study-50hz.md).\n\n")
     t += ("The paper ends with \"further analysis will answer how this model interacts with "
           "the rest of the power system\". A grid planner asks first what the variable speed "
           "unit gives over the fixed-speed unit it would replace, on the same hydraulics, "

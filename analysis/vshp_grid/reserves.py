@@ -12,23 +12,25 @@ search for the largest capacity each unit can offer.
   to the end of the test. Tested as the product's prequalification does, with the
   frequency imposed on the unit's controls (the unit on an infinite bus).
 
-The delivered power is the injection minus the injection before the event. "Full"
-means within REACHED of the capacity: the measuring tolerance of the test.
+The delivered power is the injection minus what the unit injects without the
+reserve in the same event. Power and rates are read with a measuring tolerance of
+1 %: "full" is at least 99 % of the capacity, a deactivation at most 1 % faster
+than its limit.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import baseline, master
 
-REACHED = 0.99
+TOLERANCE = 0.01
+REACHED = 1.0 - TOLERANCE
 # The deactivation rate is measured as the steepest fall over this window (s).
 RATE_WINDOW_S = 1.0
-# A rate exactly at the limit passes: the relative rounding of the measured slope.
-RATE_RESOLUTION = 1e-9
 
 
 @dataclass(frozen=True)
@@ -79,11 +81,13 @@ def _crossing_up(t, y, level, t_from):
 
 def check_ffr(t, f_trigger_hz, dp, capacity, f_system_hz, product: FFRProduct = FFR) -> dict:
     """FFR's criteria on one run: `f_trigger_hz` the frequency the unit measures, `dp`
-    the delivered power (pu), `f_system_hz` the system frequency for the dips."""
+    the delivered power (pu), `f_system_hz` the system frequency for the dips (None on
+    the rig, where the unit does not act on the frequency: no dip criterion)."""
     t, dp = np.asarray(t, float), np.asarray(dp, float)
     full = REACHED * capacity
     t_cross = _crossing_down(t, np.asarray(f_trigger_hz, float), product.f_activation_hz)
-    first, later = master.dips(t, np.asarray(f_system_hz, float))
+    first, later = ((None, None), None) if f_system_hz is None else \
+        master.dips(t, np.asarray(f_system_hz, float))
     row = {"capacity_pu": capacity, "t_crossing_s": t_cross, "first_nadir_hz": first[0],
            "second_dip_hz": None if later is None else later[0],
            "activation_s": None, "hold_s": None, "deactivation_max_per_s": None}
@@ -101,8 +105,9 @@ def check_ffr(t, f_trigger_hz, dp, capacity, f_system_hz, product: FFRProduct = 
         row["activation_s"] <= product.t_activation_s
     crit["hold"] = row["hold_s"] is not None and row["hold_s"] >= product.t_hold_s
     crit["deactivation"] = row["deactivation_max_per_s"] is not None and \
-        row["deactivation_max_per_s"] <= product.deactivation_per_s * (1 + RATE_RESOLUTION)
-    crit["no_deeper_second_dip"] = later is None or later[0] >= first[0]
+        row["deactivation_max_per_s"] <= product.deactivation_per_s * (1 + TOLERANCE)
+    if f_system_hz is not None:
+        crit["no_deeper_second_dip"] = later is None or later[0] >= first[0]
     return {**row, "criteria": crit, "pass": all(crit.values())}
 
 
@@ -119,9 +124,11 @@ def _steepest_fall(t, y, t_from, window=RATE_WINDOW_S):
     return max(0.0, float(np.max((ys[ok] - later[ok]) / window)))
 
 
-def check_fcrd(t, dp, capacity, t_step, product: FCRDProduct = FCRD) -> dict:
+def check_fcrd(t, dp, capacity, t_step, product: FCRDProduct = FCRD, omega=None) -> dict:
     """FCR-D up's criteria on a step response: `dp` the delivered power (pu) after
-    the frequency step at `t_step`."""
+    the frequency step at `t_step`. With the unit's speed `omega` (variable speed), one
+    more: the speed is back above the guard at the end, since a unit that holds the
+    reserve only by running on its speed guard is on its protection."""
     t, dp = np.asarray(t, float), np.asarray(dp, float)
     a_half = float(np.interp(t_step + product.t_half_s, t, dp))
     a_full = float(np.interp(t_step + product.t_full_s, t, dp))
@@ -131,6 +138,8 @@ def check_fcrd(t, dp, capacity, t_step, product: FCRDProduct = FCRD) -> dict:
             "full_in_time": a_full >= REACHED * capacity,
             "held": held >= REACHED * capacity,
             "test_complete": t[-1] >= t_step + product.t_full_s - 1e-9}
+    if omega is not None:
+        crit["speed_recovered"] = bool(omega[-1] >= master.OMEGA_GUARD)
     return {"capacity_pu": capacity, "at_half_pu": a_half, "at_full_pu": a_full,
             "held_min_pu": held, "criteria": crit, "pass": all(crit.values())}
 
@@ -142,31 +151,40 @@ C_MAX = 0.5
 FAIL_ABOVE = 1.05
 
 
-def search_capacity(trial, c_min=C_MIN, c_max=C_MAX, ratio=FAIL_ABOVE) -> dict:
+def search_capacity(trial, c_min=C_MIN, c_max=C_MAX, ratio=FAIL_ABOVE, guess=None) -> dict:
     """The largest capacity that passes. `trial(c)` returns (passed, details); the
     search assumes that a unit that fails at c fails above it too, and the result
     records the trials that show it at the end (a pass at the capacity, a fail at
-    `ratio` times it), so that the assumption is checked where it matters."""
+    `ratio` times it), so that the assumption is checked where it matters. `guess`
+    (from a cheaper model of the test) is tried first, with its neighbour."""
     trials = {}
+    known = {"lo": None, "hi": None}
 
     def run(c):
         if c not in trials:
             trials[c] = trial(c)
+            if trials[c][0]:
+                known["lo"] = c if known["lo"] is None else max(known["lo"], c)
+            else:
+                known["hi"] = c if known["hi"] is None else min(known["hi"], c)
         return trials[c]
 
-    if run(c_max)[0]:
+    if guess is not None:
+        guess = min(max(guess, c_min), c_max)
+        if run(guess)[0]:
+            if guess < c_max:
+                run(min(guess * ratio, c_max))
+        elif guess > c_min:
+            run(max(guess / ratio, c_min))
+    if known["hi"] is None and run(c_max)[0]:
         return {"capacity_pu": c_max, "pass_at_capacity": True, "fail_above": None,
                 "bounded": False, "trials": trials}
-    if not run(c_min)[0]:
+    if known["lo"] is None and not run(c_min)[0]:
         return {"capacity_pu": 0.0, "pass_at_capacity": None, "fail_above": False,
                 "bounded": True, "failing": run(c_min)[1], "trials": trials}
-    lo, hi = c_min, c_max
-    while hi > lo * ratio:
-        mid = float(np.sqrt(lo * hi))
-        if run(mid)[0]:
-            lo = mid
-        else:
-            hi = mid
+    while known["hi"] > known["lo"] * ratio:
+        run(float(np.sqrt(known["lo"] * known["hi"])))
+    lo = known["lo"]
     above = run(lo * ratio)
     return {"capacity_pu": lo, "pass_at_capacity": run(lo)[0], "fail_above": above[0],
             "bounded": True, "failing": above[1], "trials": trials}
@@ -187,24 +205,22 @@ def fcrd_converter(capacity) -> dict:
             "H_v": 0.0}
 
 
-def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT) -> dict:
-    """The variable speed unit's FCR-D step test: converter and VSHP.fmu, the grid an
-    infinite bus at the imposed frequency (injection = command). Returns the
-    trajectory and its verdict."""
+def rig_vshp(turbine_model, T_a, converter, frequency, t_end, p0=master.P0, plant=(),
+             dt=master.DT) -> tuple[dict, bool]:
+    """The variable speed unit on an infinite bus: converter and VSHP.fmu, the grid's
+    frequency imposed (`frequency(t)` in pu, held over each communication step), the
+    injection the command. Returns (trace, stalled)."""
     from .unit import Unit, UnitConfig
 
-    cfg = UnitConfig(turbine_model=turbine_model, p0=p0, converter=fcrd_converter(capacity),
+    cfg = UnitConfig(turbine_model=turbine_model, p0=p0, converter=converter,
                      plant={"T_a": T_a, **master.governor_gains(T_a), **dict(plant)})
-    f_step = FCRD.f_step_hz / F_N50
-    n = round((T_STEP + FCRD_TEST_S) / dt)
     names = ["omega", "g", "P_avail", "h", "x_st"]
     with Unit(cfg) as unit:
         rows = [[0.0, 0.0, *map(float, unit.plant.get(names)),
                  float(unit.converter.get(["P_sust"])[0])]]
-        for k in range(n):
+        for k in range(round(t_end / dt)):
             t = k * dt
-            f = 1.0 if t < T_STEP - 1e-9 else f_step
-            if not unit.step_converter(t, dt, f):
+            if not unit.step_converter(t, dt, frequency(t)):
                 break
             p = unit.power_command()
             if not unit.step_plant(t, dt, p):
@@ -212,9 +228,21 @@ def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT
             rows.append([t + dt, p - p0, *map(float, unit.plant.get(names)),
                          float(unit.converter.get(["P_sust"])[0])])
         stop = unit.stop
-    trace = dict(zip(["t", "dp", *names, "P_sust"], np.array(rows, dtype=float).T))
-    verdict = check_fcrd(trace["t"], trace["dp"], capacity, T_STEP)
-    return {"trace": trace, "stalled": stop is not None, **verdict}
+    return dict(zip(["t", "dp", *names, "P_sust"], np.array(rows, dtype=float).T)), \
+        stop is not None
+
+
+def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT) -> dict:
+    """The variable speed unit's FCR-D step test on the rig (rig_vshp)."""
+    f_step = FCRD.f_step_hz / F_N50
+
+    def frequency(t):
+        return 1.0 if t < T_STEP - 1e-9 else f_step
+
+    trace, stalled = rig_vshp(turbine_model, T_a, fcrd_converter(capacity), frequency,
+                              T_STEP + FCRD_TEST_S, p0, plant, dt)
+    verdict = check_fcrd(trace["t"], trace["dp"], capacity, T_STEP, omega=trace["omega"])
+    return {"trace": trace, "stalled": stalled, **verdict}
 
 
 def fcrd_b0(capacity, p0=master.P0, dt=0.01) -> dict:
@@ -266,4 +294,158 @@ def limited_by(result) -> str:
     failed = [k for k, ok in result["criteria"].items() if not ok]
     if result.get("stalled"):
         failed.append("stall")
-    return f"{', '.join(failed)} ({', '.join(result['limits']) or 'no limit active'})"
+    active = ", ".join(result["limits"]) or "no limit active: the response is too slow"
+    return f"{', '.join(failed)} ({active})"
+
+
+# The FFR test: the 50 Hz system's trip, long enough for the hold, the ramp back and
+# the second dip.
+FFR_T_END = 40.0
+
+
+@functools.lru_cache(maxsize=None)
+def _reference_run(spec: master.Spec) -> master.Result:
+    return master.run(spec)
+
+
+def ffr_specs(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()):
+    """(the run with FFR, the same run without it): the delivered power is the
+    difference of their injections, so that what the event itself does to the
+    injection (the voltage dip at the terminal) is not counted as reserve."""
+    common = dict(turbine_model=turbine_model, event="trip", T_a=T_a, p0=p0,
+                  t_end=FFR_T_END, plant=tuple(plant), system=system)
+    if unit == "vshp":
+        return (master.Spec("vshp", support="ffr", ffr=capacity, **common),
+                master.Spec("vshp", support="none", **common))
+    return master.Spec(unit, ffr=capacity, **common), master.Spec(unit, **common)
+
+
+def ffr_grid(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()) -> dict:
+    spec, ref_spec = ffr_specs(unit, turbine_model, T_a, capacity, system, p0, plant)
+    r, ref = master.run(spec), _reference_run(ref_spec)
+    d, f_n = r.data, spec.grid_system().f_n
+    dp = d["P_inj"] - ref.data["P_inj"]
+    verdict = check_ffr(d["t"], d["f_bus8"] * f_n, dp, capacity, d["f_coi"] * f_n)
+    if r.stalled:
+        verdict["pass"] = False
+    trace = {"t": d["t"], "dp": dp, "omega": d["omega"], "g": d["g"], "h": d["h"],
+             "x_st": d["x_st"], "f_coi_hz": d["f_coi"] * f_n}
+    return {"trace": trace, "stalled": r.stalled, **verdict}
+
+
+PRODUCTS = ("FFR", "FCR-D")
+T_AS = (6.0, 10.0)
+# Best-efficiency operation's cost in reserve: the Euler unit at T_a = 6 s, both speed
+# references, at full and at 80 % head.
+SPEED_CASES = ((1, 1.0), (2, 1.0), (1, 0.8), (2, 0.8))
+
+
+def _summary(result) -> dict:
+    return {k: v for k, v in result.items() if k != "trace"}
+
+
+def _thin(trace, every=5) -> dict:
+    """Part of a trace for a figure: every `every`-th sample of time, power, speed."""
+    return {k: np.asarray(trace[k])[::every].tolist() for k in ("t", "dp", "omega")
+            if k in trace}
+
+
+def ffr_rig(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()) -> dict:
+    """FFR on the rig: the unit alone under the frequency its bus had in the same trip
+    without the reserve (the unit's own effect on a large system's frequency is
+    small; the grid runs judge it). The cheap model of the test the capacity search
+    starts from."""
+    _, ref_spec = ffr_specs(unit, turbine_model, T_a, capacity, system, p0, plant)
+    ref = _reference_run(ref_spec)
+    f_n = ref_spec.grid_system().f_n
+    t_ref, f_ref = ref.data["t"], ref.data["f_bus8"]
+
+    def frequency(t):
+        return float(np.interp(t, t_ref, f_ref))
+
+    if unit == "vshp":
+        conv = master.converter_setup("ffr", T_a, capacity)[0]
+        trace, stalled = rig_vshp(turbine_model, T_a, conv, frequency, FFR_T_END, p0, plant)
+    else:
+        trace, stalled = ffr_b0_rig(capacity, p0, t_ref, f_ref), False
+    verdict = check_ffr(trace["t"], np.interp(trace["t"], t_ref, f_ref) * f_n, trace["dp"],
+                        capacity, None)
+    return {"trace": trace, "stalled": stalled, **verdict,
+            "pass": verdict["pass"] and not stalled}
+
+
+def ffr_b0_rig(capacity, p0, t_ref, f_ref) -> dict:
+    """The conventional unit's FFR on the rig: its HYGOV (scipy) with the imposed
+    speed and the relay's schedule on its load reference."""
+    par = baseline.hygov_parameters(p0)
+    relay = master.FFRRelay(capacity)
+    t = t_ref[t_ref <= FFR_T_END + 1e-9]
+    aux = np.array([relay(tt, f) for tt, f in zip(t, f_ref)]) * par["R"] / par["At"]
+    p_m, g = baseline.hygov_response(par, p0, t, lambda tt: np.interp(tt, t_ref, f_ref),
+                                     gate=True, aux=lambda tt: np.interp(tt, t, aux))
+    return {"t": t, "dp": p_m - p0, "g": g, "omega": np.interp(t, t_ref, f_ref)}
+
+
+def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False):
+    """c -> (passed, summary) of one product test at capacity c (FFR: in the grid, or
+    with `rig` on the rig)."""
+    def trial(c):
+        if product == "FCR-D":
+            r = fcrd_vshp(turbine_model, T_a, c, plant=plant) if unit == "vshp" else fcrd_b0(c)
+            t_demand = T_STEP
+        else:
+            r = (ffr_rig if rig else ffr_grid)(unit, turbine_model, T_a, c, system, plant=plant)
+            t_demand = r["t_crossing_s"] or 0.0
+        r["limits"] = active_limits(r["trace"], c, master.P0, t_demand)
+        return r["pass"], {**_summary(r), "trace": _thin(r["trace"])}
+    return trial
+
+
+def search_row(args) -> dict:
+    """The capacity search of one (system, product, unit, model, T_a, speed case)."""
+    system, product, unit, turbine_model, T_a, speed_reference, h_0 = args
+    plant = (("speed_reference", speed_reference), ("h_0", h_0)) \
+        if (speed_reference, h_0) != (1, 1.0) else ()
+    guess = None
+    if product == "FFR":
+        # The rig's capacity first; the grid search then starts there.
+        rig = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant, True))
+        guess = rig["capacity_pu"]
+    res = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant),
+                          guess=guess)
+    if not res["bounded"]:
+        limit = f"not reached: the unit passes at the search's top, {C_MAX:g} pu"
+    else:
+        limit = limited_by(res["failing"])
+    at = res["trials"].get(res["capacity_pu"])
+    trace = None if at is None else at[1].pop("trace")
+    if res.get("failing"):
+        res["failing"] = _summary(res["failing"])
+    return {"trace": trace,"system": system, "product": product, "unit": unit,
+            "turbine": master.TURBINE_MODELS[turbine_model] if unit == "vshp" else "HYGOV",
+            "T_a": T_a, "p0": master.P0, "speed_reference": speed_reference, "h_0": h_0,
+            "capacity_mw": res["capacity_pu"] * S_H_MW,
+            "pass_at_capacity": res["pass_at_capacity"], "fail_above": res["fail_above"],
+            "limited_by": limit, "trials": len(res["trials"]),
+            "rig_capacity_mw": None if guess is None else guess * S_H_MW,
+            "at_capacity": None if at is None else at[1], "failing": res.get("failing")}
+
+
+S_H_MW = 100.0
+
+
+def search_cases(system) -> list[tuple]:
+    cases = []
+    for product in PRODUCTS:
+        for T_a in T_AS:
+            cases += [(system, product, "vshp", m, T_a, 1, 1.0) for m in master.TURBINE_MODELS]
+            cases.append((system, product, "B0", 1, T_a, 1, 1.0))
+        cases += [(system, product, "vshp", 1, T_AS[0], sr, h) for sr, h in SPEED_CASES
+                  if (sr, h) != (1, 1.0)]
+    return cases
+
+
+def study(system, jobs=None, cases=None) -> list[dict]:
+    from .batch import map_jobs
+
+    return map_jobs(search_row, cases or search_cases(system), jobs)

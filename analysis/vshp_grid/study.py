@@ -102,12 +102,18 @@ def save_runs(directory, results):
              "stop_message": r.stop_message, "timing": r.timing}))
 
 
+def _spec_tuples(s: dict) -> None:
+    """A Spec's (name, value) pairs back from JSON's lists."""
+    for name in ("plant", "conv"):
+        s[name] = tuple(tuple(p) for p in s.get(name, ()))
+
+
 def load_runs(directory) -> dict:
     results = {}
     for meta in sorted(pathlib.Path(directory).glob("*.json")):
         m = json.loads(meta.read_text())
         s = m["spec"]
-        s["plant"] = tuple(tuple(p) for p in s["plant"])
+        _spec_tuples(s)
         a = np.loadtxt(meta.with_suffix(".csv"), delimiter=",", skiprows=1, ndmin=2)
         r = master.Result(Spec(**s), {n: a[:, i] for i, n in enumerate(master.COLUMNS)},
                           stalled=m["stalled"], t_stop=m["t_stop"],
@@ -196,8 +202,17 @@ def summary(results, h_eff) -> list[dict]:
 
 def write_summary(out, results, h_eff):
     rows = summary(results, h_eff)
-    (pathlib.Path(out) / "summary.json").write_text(json.dumps(rows, indent=1))
+    update_summary(out, rows)
     return rows
+
+
+def update_summary(out, rows):
+    """summary.json holds every system's runs: `rows` replace those of their systems."""
+    path = pathlib.Path(out) / "summary.json"
+    systems = {r["system"] for r in rows}
+    old = json.loads(path.read_text()) if path.is_file() else []
+    kept = [r for r in old if r.get("system", "ieee14") not in systems]
+    path.write_text(json.dumps(kept + rows, indent=1))
 
 
 def write(out, results, h_eff, c, cap):
@@ -224,8 +239,10 @@ def load(out):
     results, h_eff = {}, {}
     for row in json.loads((out / "summary.json").read_text()):
         k = row["key"]
+        if k not in specs:
+            continue          # another system's run (its own directory)
         s = specs[k]
-        s["plant"] = tuple(tuple(p) for p in s["plant"])
+        _spec_tuples(s)
         a = np.loadtxt(out / f"{k}.csv", delimiter=",", skiprows=1, ndmin=2)
         results[k] = master.Result(Spec(**s), {n: a[:, i] for i, n in
                                                enumerate(master.COLUMNS)},

@@ -1,10 +1,15 @@
 """The frequency-reserve checker and the capacity search on synthetic traces whose
 verdicts are known by construction (no FMU, no grid)."""
 
+import sys
+
 import numpy as np
 import pytest
 
-from vshp_grid import reserves
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "analysis"))
+from vshp_grid import reserves  # noqa: E402
 
 T = np.arange(0.0, 60.0001, 0.01)
 C = 0.2
@@ -90,3 +95,19 @@ def test_capacity_search_reports_both_ends():
     assert reserves.search_capacity(lambda c: (True, {}))["bounded"] is False
     r = reserves.search_capacity(lambda c: (False, {"why": "x"}))
     assert r["capacity_pu"] == 0.0 and r["failing"] == {"why": "x"}
+
+
+@pytest.mark.parametrize("guess", [0.05, 0.236, 0.3, 0.5, 0.01])
+def test_capacity_search_from_a_guess_ends_on_the_same_bracket(guess):
+    calls = []
+
+    def trial(c):
+        calls.append(c)
+        return c <= 0.237, {}
+
+    r = reserves.search_capacity(trial, guess=guess)
+    assert r["pass_at_capacity"] is True and r["fail_above"] is False
+    assert 0.237 / reserves.FAIL_ABOVE < r["capacity_pu"] <= 0.237
+    # A guess within 5 % below the limit needs its own trial and the one above only.
+    if 0.237 / reserves.FAIL_ABOVE < guess <= 0.237:
+        assert calls == [guess, guess * reserves.FAIL_ABOVE]

@@ -1,0 +1,98 @@
+"""The 50 Hz hydro-dominated system (analysis/vshp_grid/nordic44.py,
+docs/grid-study-50hz.md) and the frequency-reserve tests run in it: the system's
+start is a steady state, the coupling changes nothing ANDES alone would not do and
+does not depend on its step, the conventional unit's start and droop follow the
+mapping's closed form, and each capacity search brackets its capacity (a pass at
+it, a fail 5 % above, both run again here)."""
+
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "analysis"))
+from vshp_grid import baseline, checks, master, reserves  # noqa: E402
+from vshp_grid.grid import Converter, Grid, Machine  # noqa: E402
+from vshp_grid.master import Spec  # noqa: E402
+from vshp_grid.nordic44 import TRIP_BUS, Nordic44  # noqa: E402
+from vshp_grid.unit import missing_fmus  # noqa: E402
+
+N44 = "nordic44"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def fmus(fmu_path):
+    missing = missing_fmus()
+    if missing:
+        pytest.fail(f"missing {missing}: run `cargo build --release`")
+
+
+def test_one_machine_per_bus_and_the_trip_is_oulu():
+    grid = Grid(Converter(), 0.6, None, system=Nordic44())
+    ss = grid.ss
+    buses = list(ss.GENROU.bus.v)
+    assert len(buses) == len(set(buses)) == 18
+    assert ss.GENROU.bus.v[list(ss.GENROU.idx.v).index(Nordic44.EVENTS["trip"].gen)] == TRIP_BUS
+    assert ss.PFlow.converged and abs(grid.unit_power() - 0.6) < 1e-6
+
+
+def test_undisturbed_300_s_is_flat():
+    r = master.run(Spec("vshp", 1, "none", None, t_end=300.0, system=N44))
+    drift = checks.drift(r)
+    assert max(drift.values()) < checks.BOUNDS["drift_pu"], drift
+
+
+def test_support_off_equals_andes_alone():
+    r = master.run(Spec("vshp", 1, "none", "trip", t_end=12.0, system=N44))
+    assert checks.andes_alone_difference(r, tstep=master.DT) <= checks.BOUNDS["andes_alone_pu"]
+
+
+def test_nadir_does_not_depend_on_the_coupling_step():
+    a, b = (master.run(Spec("vshp", 1, "droop_inertia", "trip", t_end=12.0, dt=dt, system=N44))
+            for dt in (0.01, 0.02))
+    assert checks.coupling(a, b)["nadir_difference_hz"] <= checks.BOUNDS["coupling_nadir_hz"]
+
+
+def test_conventional_unit_starts_at_the_mappings_opening():
+    """ANDES's HYGOV holds gate and flow in the 1000 MVA system base; the unit's
+    opening read back in its own base is the mapping's closed form p0/A_t + q_nl."""
+    par = baseline.hygov_parameters(0.6)
+    grid = Grid(Machine(6.0, "hygov", par), 0.6, None, system=Nordic44())
+    out = grid.hygov_outputs()
+    assert out["g"] == pytest.approx(baseline.opening(0.6), abs=1e-9)
+    assert out["P_m"] == pytest.approx(0.6, abs=1e-9)
+
+
+def test_fcrd_b0_steady_share_is_its_droop():
+    """The rig's HYGOV at the end of the FCR-D test: the gate moved by the speed step
+    over R, the power by A_t times that plus the damping term (closed form)."""
+    c = 0.05
+    r = reserves.fcrd_b0(c)
+    par = baseline.hygov_parameters(0.6)
+    d_omega = 49.5 / 50 - 1
+    dg = -d_omega / (-d_omega * par["At"] / c)
+    g1 = baseline.opening(0.6) + dg
+    expected = par["At"] * dg - par["Dt"] * d_omega * g1
+    assert r["trace"]["dp"][-1] == pytest.approx(expected, rel=1e-3)
+
+
+@pytest.mark.parametrize("unit, model", [("vshp", 1), ("B0", 1)])
+def test_fcrd_search_brackets_its_capacity(unit, model):
+    row = reserves.search_row((N44, "FCR-D", unit, model, 6.0, 1, 1.0))
+    c = row["capacity_mw"] / reserves.S_H_MW
+    assert 0 < c < reserves.C_MAX
+    run = (lambda x: reserves.fcrd_vshp(model, 6.0, x)) if unit == "vshp" else reserves.fcrd_b0
+    assert run(c)["pass"] and not run(c * reserves.FAIL_ABOVE)["pass"]
+
+
+def test_ffr_search_in_the_grid_brackets_its_capacity():
+    row = reserves.search_row((N44, "FFR", "vshp", 1, 6.0, 1, 1.0))
+    c = row["capacity_mw"] / reserves.S_H_MW
+    assert row["pass_at_capacity"] is True and row["fail_above"] is False
+    at = reserves.ffr_grid("vshp", 1, 6.0, c, N44)
+    assert at["pass"] and at["criteria"]["triggered"]
+    # Activation measured against the converter's own lag: within 1.3 s, not at once.
+    assert 0.1 < at["activation_s"] <= 1.3
+    assert not reserves.ffr_grid("vshp", 1, 6.0, c * reserves.FAIL_ABOVE, N44)["pass"]

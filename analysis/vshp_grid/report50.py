@@ -199,6 +199,8 @@ def reserve_verdicts(rows) -> dict:
             euler = cap.get("Euler")
             out[f"{product} T_a={T_a:g}"] = {
                 "capacity_mw": cap, "best": max(cap, key=cap.get),
+                "dip_share": {("B0" if r["unit"] == "B0" else r["turbine"]): fcrd_dip(r)
+                              for r in sel} if product == "FCR-D" else {},
                 "euler_over_b0": (None if not cap.get("B0") or euler is None
                                   else euler / cap["B0"]),
                 "model_minus_euler_mw": {k: v - euler for k, v in cap.items()
@@ -206,6 +208,24 @@ def reserve_verdicts(rows) -> dict:
                 "all_monotone": all(r["pass_at_capacity"] in (True, None)
                                     and r["fail_above"] in (False, None) for r in sel)}
     return out
+
+
+def fcrd_dip(row):
+    """The least delivered power between the 5 s and 30 s points of the FCR-D test
+    at the capacity, as a share of it: what the product's two points do not see."""
+    tr = row.get("trace")
+    if not tr or not row["capacity_mw"]:
+        return None
+    t, dp = np.asarray(tr["t"]), np.asarray(tr["dp"])
+    w = (t >= reserves.T_STEP + reserves.FCRD.t_half_s) & \
+        (t <= reserves.T_STEP + reserves.FCRD.t_full_s)
+    return float(dp[w].min() * reserves.S_H_MW / row["capacity_mw"])
+
+
+def overstated(verdicts) -> tuple[int, int]:
+    """(cases where a simpler model offers more than Euler, cases compared)."""
+    diffs = [x for v in verdicts.values() for x in v["model_minus_euler_mw"].values()]
+    return sum(1 for x in diffs if x > 0), len(diffs)
 
 
 def speed_reference_lines(data, rows, res_rows) -> list[str]:
@@ -319,7 +339,7 @@ def write_doc(path, data, rows, res_rows, fig_dir):
     t += (f"- Support off against ANDES alone (same step): {aa:.2e} pu (bound "
           f"{b['andes_alone_pu']:g}): {'met' if aa <= b['andes_alone_pu'] else 'NOT met'}.\n")
     cp = c["coupling"]
-    t += (f"- Coupling at 10 and 20 ms: nadir differs by {1e3 * cp['nadir_difference_hz']:.3f} "
+    t += (f"- Coupling at 10 and 20 ms: nadir differs by {1e3 * cp['nadir_difference_hz']:.2e} "
           f"mHz (bound {1e3 * b['coupling_nadir_hz']:g} mHz): "
           f"{'met' if cp['nadir_difference_hz'] <= b['coupling_nadir_hz'] else 'NOT met'}.\n\n")
 
@@ -365,15 +385,29 @@ def write_doc(path, data, rows, res_rows, fig_dir):
           "(no bottom or top level), so they never limit a capacity here.\n\n")
     t += f"![reserves]({rel}/reserves.png)\n\n"
     t += _reserve_table(res_rows) + "\n"
-    for k, v in reserve_verdicts(res_rows).items():
+    verdicts = reserve_verdicts(res_rows)
+    for k, v in verdicts.items():
         caps = ", ".join(f"{n} {x:.1f} MW" for n, x in v["capacity_mw"].items())
         ratio = ("" if v["euler_over_b0"] is None else
                  f"; Euler offers {v['euler_over_b0']:.1f} times B0's")
         model = ", ".join(f"{n} {x:+.1f} MW" for n, x in v["model_minus_euler_mw"].items())
         model = f"; the simpler models against Euler: {model}" if model else ""
-        t += (f"- {k}: {caps}; the most: {v['best']}{ratio}{model}; every search brackets "
-              f"its capacity (a pass at it, a fail 5 % above): "
+        dip = ", ".join(f"{n} {100 * x:.0f} %" for n, x in v["dip_share"].items()
+                        if x is not None)
+        dip = (f"; the least power delivered between the 5 s and 30 s points, as a share of "
+               f"the capacity: {dip}" if dip else "")
+        t += (f"- {k}: {caps}; the most: {v['best']}{ratio}{model}{dip}; every search "
+              f"brackets its capacity (a pass at it, a fail 5 % above): "
               f"{'yes' if v['all_monotone'] else 'NO'}.\n")
+    n_over, n_all = overstated(verdicts)
+    if n_all:
+        t += (f"\nA simpler turbine model offers more capacity than the Euler model in {n_over} "
+              f"of {n_all} cases: {'every' if n_over == n_all else 'not every'} simpler model "
+              f"overstates what the unit can sell. FCR-D's criteria are read at their two "
+              "points (5 s, 30 s) and from 30 s on; where the variable speed unit's delivered "
+              "power falls between them (its speed guard cutting the power until the turbine "
+              "catches up), the shares above say by how much. The conventional unit's FCR-D "
+              "rig does not depend on T_a (the frequency is imposed).\n")
     t += "\n## Best efficiency against support\n\n"
     t += ("The Euler unit at the speed of best efficiency (`speed_reference = 2`) against "
           "the fixed reference, at full and 80 % head, over a day's dispatch (hourly, from "
@@ -444,11 +478,15 @@ def comparison_section(data, rows) -> str:
                        for s in master.SYSTEMS) + " |\n\n")
     if all(g is not None for g in gains.values()):
         share = {s: sysinfo[s]["unit_share"] for s in master.SYSTEMS}
-        t += (f"Per percent of generation the unit's support raises the nadir by "
-              + " and ".join(f"{gains[s] / (100 * share[s]):.1f} mHz ({s})"
-                             for s in master.SYSTEMS)
-              + ": in the large hydro system one unit is a small share, and what it is worth "
-                "there is what it can sell as a reserve (above).\n\n")
+        per = {s: gains[s] / (100 * share[s]) for s in master.SYSTEMS}
+        more = max(per, key=per.get)
+        t += ("Per percent of generation the unit's support raises the nadir by "
+              + " and ".join(f"{per[s]:.1f} mHz ({s})" for s in master.SYSTEMS)
+              + f": more in {more}; in absolute terms "
+              + " against ".join(f"{gains[s]:+.1f} mHz ({s})" for s in master.SYSTEMS)
+              + ", the unit being "
+              + " and ".join(f"{100 * share[s]:.2f} % of {s}'s generation"
+                             for s in master.SYSTEMS) + ".\n\n")
     return t
 
 

@@ -206,7 +206,7 @@ def reserve_verdicts(rows) -> dict:
                 "model_minus_euler_mw": {k: v - euler for k, v in cap.items()
                                          if k not in ("B0", "Euler") and euler is not None},
                 "all_monotone": all(r["pass_at_capacity"] in (True, None)
-                                    and r["fail_above"] in (False, None) for r in sel)}
+                                    and r["fail_above"] in (True, None) for r in sel)}
     return out
 
 
@@ -287,7 +287,7 @@ def _reserve_table(rows) -> str:
         name = "B0 (HYGOV)" if r["unit"] == "B0" else f"VSHP {r['turbine']}"
         t += (f"| {r['product']} | {r['T_a']:g} | {name} | {r['speed_reference']} | {r['h_0']:g} "
               f"| {r['capacity_mw']:.1f} | {_yes(r['pass_at_capacity'])} | "
-              f"{'–' if r['fail_above'] is None else _yes(not r['fail_above'])} | "
+              f"{'–' if r['fail_above'] is None else _yes(r['fail_above'])} | "
               f"{r['limited_by']} | {r['trials']} |\n")
     return t
 

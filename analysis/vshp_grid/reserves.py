@@ -154,8 +154,9 @@ FAIL_ABOVE = 1.05
 def search_capacity(trial, c_min=C_MIN, c_max=C_MAX, ratio=FAIL_ABOVE, guess=None) -> dict:
     """The largest capacity that passes. `trial(c)` returns (passed, details); the
     search assumes that a unit that fails at c fails above it too, and the result
-    records the trials that show it at the end (a pass at the capacity, a fail at
-    `ratio` times it), so that the assumption is checked where it matters. `guess`
+    records the trials that show it at the end (`pass_at_capacity`, and `fail_above`:
+    a fail at `ratio` times it, or at the bottom when nothing passes), so that the
+    assumption is checked where it matters. `guess`
     (from a cheaper model of the test) is tried first, with its neighbour."""
     trials = {}
     known = {"lo": None, "hi": None}
@@ -180,13 +181,13 @@ def search_capacity(trial, c_min=C_MIN, c_max=C_MAX, ratio=FAIL_ABOVE, guess=Non
         return {"capacity_pu": c_max, "pass_at_capacity": True, "fail_above": None,
                 "bounded": False, "trials": trials}
     if known["lo"] is None and not run(c_min)[0]:
-        return {"capacity_pu": 0.0, "pass_at_capacity": None, "fail_above": False,
+        return {"capacity_pu": 0.0, "pass_at_capacity": None, "fail_above": True,
                 "bounded": True, "failing": run(c_min)[1], "trials": trials}
     while known["hi"] > known["lo"] * ratio:
         run(float(np.sqrt(known["lo"] * known["hi"])))
     lo = known["lo"]
     above = run(lo * ratio)
-    return {"capacity_pu": lo, "pass_at_capacity": run(lo)[0], "fail_above": above[0],
+    return {"capacity_pu": lo, "pass_at_capacity": run(lo)[0], "fail_above": not above[0],
             "bounded": True, "failing": above[1], "trials": trials}
 
 

@@ -90,7 +90,7 @@ def test_fcrd_search_brackets_its_capacity(unit, model):
 def test_ffr_search_in_the_grid_brackets_its_capacity():
     row = reserves.search_row((N44, "FFR", "vshp", 1, 6.0, 1, 1.0))
     c = row["capacity_mw"] / reserves.S_H_MW
-    assert row["pass_at_capacity"] is True and row["fail_above"] is False
+    assert row["pass_at_capacity"] is True and row["fail_above"] is True
     at = reserves.ffr_grid("vshp", 1, 6.0, c, N44)
     assert at["pass"] and at["criteria"]["triggered"]
     # Activation measured against the converter's own lag: within 1.3 s, not at once.

@@ -86,7 +86,7 @@ def test_capacity_search_brackets_the_limit(limit):
         return c <= limit, {"c": c}
 
     r = reserves.search_capacity(trial)
-    assert r["pass_at_capacity"] is True and r["fail_above"] is False
+    assert r["pass_at_capacity"] is True and r["fail_above"] is True
     assert limit / reserves.FAIL_ABOVE < r["capacity_pu"] <= limit
     assert len(calls) == len(set(calls)) < 20
 
@@ -106,7 +106,7 @@ def test_capacity_search_from_a_guess_ends_on_the_same_bracket(guess):
         return c <= 0.237, {}
 
     r = reserves.search_capacity(trial, guess=guess)
-    assert r["pass_at_capacity"] is True and r["fail_above"] is False
+    assert r["pass_at_capacity"] is True and r["fail_above"] is True
     assert 0.237 / reserves.FAIL_ABOVE < r["capacity_pu"] <= 0.237
     # A guess within 5 % below the limit needs its own trial and the one above only.
     if 0.237 / reserves.FAIL_ABOVE < guess <= 0.237:

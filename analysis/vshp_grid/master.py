@@ -191,6 +191,13 @@ def governor_gains(T_a: float) -> dict:
     return {k: v * T_a / T_A_TUNED for k, v in GAINS.items()}
 
 
+def speed_plant(speed_reference, h_0) -> tuple:
+    """VSHP's parameters (Spec.plant) of a speed reference and head; none for the
+    defaults, so that those runs keep their keys."""
+    return (() if (speed_reference, h_0) == (1, 1.0) else
+            (("speed_reference", speed_reference), ("h_0", h_0)))
+
+
 def unit_config(spec: Spec) -> UnitConfig:
     conv, capability = converter_setup(spec.support, spec.T_a, spec.ffr)
     conv.update(spec.conv)

@@ -243,8 +243,8 @@ def speed_reference_lines(data, rows, res_rows) -> list[str]:
             b = _reserve(res_rows, product, "vshp", sr=2, h_0=h_0)
             if a and b:
                 caps.append(f"{product} {a['capacity_mw']:.1f} -> {b['capacity_mw']:.1f} MW")
-        r1 = core(data, "vshp", 1, "droop_inertia", study50.speed_plant(1, h_0))
-        r2 = core(data, "vshp", 1, "droop_inertia", study50.speed_plant(2, h_0))
+        r1 = core(data, "vshp", 1, "droop_inertia", master.speed_plant(1, h_0))
+        r2 = core(data, "vshp", 1, "droop_inertia", master.speed_plant(2, h_0))
         trip = ""
         if r1 and r2:
             m1, m2 = r1.metrics(), r2.metrics()

@@ -405,8 +405,7 @@ def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False):
 def search_row(args) -> dict:
     """The capacity search of one (system, product, unit, model, T_a, speed case)."""
     system, product, unit, turbine_model, T_a, speed_reference, h_0 = args
-    plant = (("speed_reference", speed_reference), ("h_0", h_0)) \
-        if (speed_reference, h_0) != (1, 1.0) else ()
+    plant = master.speed_plant(speed_reference, h_0)
     guess = None
     if product == "FFR":
         # The rig's capacity first; the grid search then starts there.

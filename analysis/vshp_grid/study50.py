@@ -29,16 +29,11 @@ def _spec(unit="vshp", turbine_model=1, support="droop_inertia", event="trip", *
     return Spec(unit, turbine_model, support, event, system=SYSTEM, **kw)
 
 
-def speed_plant(speed_reference, h_0) -> tuple:
-    return (() if (speed_reference, h_0) == (1, 1.0) else
-            (("speed_reference", speed_reference), ("h_0", h_0)))
-
-
 def core_specs(t_end=T_END) -> list[Spec]:
     specs = [_spec("vshp", m, sup, t_end=t_end)
              for m in master.TURBINE_MODELS for sup in master.SUPPORTS]
     specs += [_spec("B0", t_end=t_end), _spec("B1", 1, t_end=t_end)]
-    specs += [_spec("vshp", 1, "droop_inertia", t_end=t_end, plant=speed_plant(sr, h))
+    specs += [_spec("vshp", 1, "droop_inertia", t_end=t_end, plant=master.speed_plant(sr, h))
               for sr, h in SPEED_CASES if (sr, h) != (1, 1.0)]
     return specs
 

@@ -35,10 +35,6 @@ def reserve_rows(data) -> list[dict]:
     return [{k: r.get(k) for k in keep} for r in data["reserves"]]
 
 
-def _plain(x):
-    return x.tolist() if hasattr(x, "tolist") else str(x)
-
-
 # --- Selections ----------------------------------------------------------------------
 
 def _is_core(s, **kw) -> bool:
@@ -505,7 +501,7 @@ def write_all(data, out, doc, figures):
     res_rows = reserve_rows(data)
     (out / "reserves.json").write_text(json.dumps(
         [{k: v for k, v in r.items() if k != "at_capacity"} | {"at_capacity": r["at_capacity"]}
-         for r in res_rows], indent=1, default=_plain))
+         for r in res_rows], indent=1, default=study50.json_default))
     full_rows = [dict(r, trace=x.get("trace")) for r, x in zip(res_rows, data["reserves"])]
     fig = pathlib.Path(figures)
     fig.mkdir(parents=True, exist_ok=True)

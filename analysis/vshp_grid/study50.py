@@ -151,10 +151,10 @@ def save(out, study) -> None:
     save_runs(out / "runs", study["results"])
     save_runs(out / "checks", study["aux"])
     for name in ("reserves", "efficiency", "checks", "timing"):
-        (out / f"{name}.json").write_text(json.dumps(study[name], indent=1, default=_plain))
+        (out / f"{name}.json").write_text(json.dumps(study[name], indent=1, default=json_default))
 
 
-def _plain(x):
+def json_default(x):
     """JSON for numpy scalars and arrays."""
     return x.tolist() if hasattr(x, "tolist") else str(x)
 

@@ -47,6 +47,59 @@ pub trait OdeSystem {
     fn switch(&mut self, _t: f64, _x: &mut [f64]) {}
 }
 
+/// A budget of accepted steps for one `advance`, put on any system (as
+/// CVODE's mxstep): once it is spent the next step is refused as by
+/// `Flow::Stop`, so `advance` reports `Outcome::Stopped` at its start, and
+/// `spent` tells that the budget, not the system, stopped it.
+pub struct StepBudget<'a, S> {
+    sys: &'a mut S,
+    left: u64,
+    spent: bool,
+}
+
+impl<'a, S: OdeSystem> StepBudget<'a, S> {
+    pub fn new(sys: &'a mut S, steps: u64) -> Self {
+        StepBudget {
+            sys,
+            left: steps,
+            spent: false,
+        }
+    }
+
+    pub fn spent(&self) -> bool {
+        self.spent
+    }
+}
+
+impl<S: OdeSystem> OdeSystem for StepBudget<'_, S> {
+    fn dim(&self) -> usize {
+        self.sys.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        self.sys.rhs(t, x, dxdt)
+    }
+    fn max_step(&self, t: f64) -> f64 {
+        self.sys.max_step(t)
+    }
+    fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
+        if self.left == 0 {
+            self.spent = true;
+            return Flow::Stop;
+        }
+        self.left -= 1;
+        self.sys.accept(step)
+    }
+    fn recorded_error(&self, step: &dyn DenseOutput, atol: f64, rtol: f64) -> f64 {
+        self.sys.recorded_error(step, atol, rtol)
+    }
+    fn locate_switch(&mut self, step: &dyn DenseOutput) -> Option<f64> {
+        self.sys.locate_switch(step)
+    }
+    fn switch(&mut self, t: f64, x: &mut [f64]) {
+        self.sys.switch(t, x)
+    }
+}
+
 /// One accepted step cut short at `theta`: the integrator's step from its
 /// start up to a switch.
 struct Cut<'a> {

@@ -105,7 +105,8 @@ impl DenseOutput for Hermite<'_> {
 
 impl Integrator for Rk4 {
     /// Steps of `h`, capped by `sys.max_step(t)`, the last one fitted to land
-    /// on `t_end`. A non-finite derivative fails the call with `x` at `t`.
+    /// on `t_end` (`h` bounds it like any cap). A non-finite derivative
+    /// fails the call with `x` at `t`.
     fn advance<S: OdeSystem>(&mut self, sys: &mut S, t: f64, x: &mut [f64], t_end: f64) -> Outcome {
         debug_assert_eq!(x.len(), self.x1.len());
         debug_assert_eq!(sys.dim(), self.x1.len());
@@ -119,8 +120,8 @@ impl Integrator for Rk4 {
             return Outcome::Failed { t };
         }
         loop {
-            let cap = sys.max_step(t);
-            let (h, lands) = step_to(t, self.h.min(cap), cap, t_end);
+            let cap = self.h.min(sys.max_step(t));
+            let (h, lands) = step_to(t, cap, cap, t_end);
             self.step(sys, t, x, h);
             if !(finite(&self.x1) && finite(&self.f1)) {
                 return Outcome::Failed { t };

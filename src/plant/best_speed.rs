@@ -71,7 +71,9 @@ mod tests {
             h_0,
             ..Parameters::default()
         };
-        PlantOde::new(p, Structure::default(), Inputs::default())
+        let s = Structure::default();
+        let physics = s.physics(&p);
+        PlantOde::new(p, physics, Inputs::default(), s.step_bound())
     }
 
     #[test]

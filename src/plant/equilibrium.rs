@@ -201,7 +201,7 @@ pub fn fill_state(ode: &PlantOde, g0: f64, x: &mut [f64]) -> [f64; 2] {
     } else {
         1.0
     };
-    x[FLOW] = if uses_flow_state(ode.s) {
+    x[FLOW] = if uses_flow_state(ode.s.turbine, ode.s.penstock) {
         sp.flow_state
     } else {
         0.0

@@ -1,6 +1,9 @@
+#![forbid(unsafe_code)]
 //! The hydropower plant of docs/model.md: waterway, penstock, turbine, governor and
 //! shaft, as plain Rust that knows nothing of FMI. Symbols are those of
 //! docs/model.md (hence the non-snake-case names); everything is per unit.
+//! The equations (`system`, `turbine`, ...) see only `Physics`; the solver
+//! and its step limits are the `Simulator`'s.
 #![allow(non_snake_case)]
 
 pub mod best_speed;
@@ -168,7 +171,9 @@ pub enum SpeedReference {
     BestEfficiency,
 }
 
-/// Structural choices, fixed at instantiation.
+/// Structural choices and the integrator's settings, fixed at
+/// instantiation (the FMU's structural parameters). The equations read
+/// only the `Physics` the simulator derives from them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Structure {
     pub turbine: TurbineModel,
@@ -187,15 +192,17 @@ pub struct Structure {
     pub rk4_step: f64,
 }
 
-impl Structure {
-    /// The longest internal step the solver takes: RK4's fixed step, or the
-    /// bound of the adaptive one.
-    pub fn step_bound(&self) -> f64 {
-        match self.solver {
-            SolverChoice::Rk4 => self.rk4_step,
-            SolverChoice::Adaptive { .. } => self.max_step,
-        }
-    }
+/// The structural choices the plant's equations read: `Structure` without
+/// the integrator's settings (`Structure::physics`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Physics {
+    pub turbine: TurbineModel,
+    pub penstock: PenstockModel,
+    pub shaft: ShaftModel,
+    pub speed_reference: SpeedReference,
+    /// Opening below which the turbine flow's time constant is bounded
+    /// (docs/model.md §4.5, D9): `opening_qs`, or what the solver needs.
+    pub a_qs: f64,
 }
 
 impl Default for Structure {
@@ -256,7 +263,7 @@ impl Structure {
         if self.turbine == TurbineModel::Linearised {
             add(&["h_0"], "the Linearised turbine has no head");
         }
-        if !system::uses_orifice_flow(*self) {
+        if !system::uses_orifice_flow(self.turbine, self.penstock) {
             add(
                 &["opening_qs"],
                 "only a turbine flow behind the opening as a state (Euler, Hygov, IEEE on the rigid penstock) uses it",

@@ -2,6 +2,7 @@
 //! wave, and the lumped tanh approximation of the paper (docs/model.md §3.2).
 #![allow(non_snake_case)]
 
+use super::waterway::junction_head;
 use super::TANH_ORDER_MAX;
 use crate::numerics::dual::Real;
 
@@ -13,6 +14,50 @@ pub const PD_STATES_MAX: usize = 2 * TANH_ORDER_MAX + 2;
 pub fn wave_lower_end<R: Real>(Z_0: f64, W_plus_delayed: R, q: R) -> (R, R) {
     let hh = W_plus_delayed - q * Z_0;
     (hh, hh - q * Z_0)
+}
+
+/// The waterway at the turbine's inlet at one instant, as the turbine's
+/// flow/head loop reads it (docs/model.md §4.1, §4.2): the junction of §3.1
+/// and what the penstock adds between it and the turbine.
+#[derive(Clone, Copy, Debug)]
+pub struct Inlet<R> {
+    pub f_p0: f64,
+    pub f_p1: f64,
+    pub Z_0: f64,
+    pub x_st: R,
+    pub q_hr: R,
+    pub end: LowerEnd<R>,
+}
+
+/// The penstock between the junction and the turbine.
+#[derive(Clone, Copy, Debug)]
+pub enum LowerEnd<R> {
+    /// A rigid column: its inertia T_w*dq/dt is the turbine flow
+    /// equation's to carry.
+    Rigid,
+    /// The travelling wave arriving, W+(t - T_e).
+    Wave { W_plus: R },
+    /// The lumped tanh's head Z_0*y, from its states.
+    Lumped { Z_0_y: R },
+}
+
+impl<R: Real> Inlet<R> {
+    /// h_j at penstock inflow q_in.
+    pub fn junction_head(&self, q_in: R) -> R {
+        junction_head(self.f_p0, self.x_st, self.q_hr, q_in)
+    }
+
+    /// The head at the turbine at flow q, less the rigid column's inertia
+    /// term: h_j - f_p1*q|q| (rigid), W+ - Z_0*q - f_p1*q|q| (wave),
+    /// h_j - f_p1*q|q| - Z_0*y (lumped tanh), with h_j at q_in = q.
+    pub fn head(&self, q: R) -> R {
+        let friction = q * q.abs() * self.f_p1;
+        match self.end {
+            LowerEnd::Rigid => self.junction_head(q) - friction,
+            LowerEnd::Wave { W_plus } => wave_lower_end(self.Z_0, W_plus, q).0 - friction,
+            LowerEnd::Lumped { Z_0_y } => self.junction_head(q) - friction - Z_0_y,
+        }
+    }
 }
 
 /// y = T_n(s) q as a cascade of second-order sections in the scaled time

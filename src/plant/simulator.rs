@@ -1,19 +1,25 @@
 //! Drives the plant ODE between communication points with the chosen
-//! integrator, and owns everything that evolves in time.
+//! integrator, and owns everything that evolves in time. The solver and its
+//! step limits (the step bound, the budget of steps per communication step,
+//! the quasi-static opening RK4's stability needs) are settled here, so
+//! that the plant's equations see physics only.
 #![allow(non_snake_case)]
 
 use super::best_speed;
 use super::equilibrium::{fill_state, largest_power, largest_power_near, opening, steady_point};
 use super::governor::{Windup, GUARDS};
-use super::system::{Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE};
+use super::system::{
+    uses_orifice_flow, Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE,
+};
 use super::{
-    Inputs, InvalidParameter, Outputs, Parameters, SolverChoice, SpeedReference, Structure,
+    Inputs, InvalidParameter, Outputs, Parameters, PenstockModel, Physics, SolverChoice,
+    SpeedReference, Structure, TurbineModel,
 };
 use crate::numerics::dopri5::Dopri5;
 use crate::numerics::dual::Dual;
 use crate::numerics::rk4::Rk4;
 use crate::numerics::stability::{jacobian, rk4_unstable_mode};
-use crate::numerics::{Integrator, OdeSystem, Outcome};
+use crate::numerics::{Integrator, OdeSystem, Outcome, StepBudget};
 use std::cell::Cell;
 
 #[derive(Clone, Debug)]
@@ -53,9 +59,57 @@ pub struct StepError {
     pub message: String,
 }
 
+impl Structure {
+    /// The longest internal step the solver takes: RK4's fixed step, or the
+    /// bound of the adaptive one.
+    pub fn step_bound(&self) -> f64 {
+        match self.solver {
+            SolverChoice::Rk4 => self.rk4_step,
+            SolverChoice::Adaptive { .. } => self.max_step,
+        }
+    }
+
+    /// The step bound's parameter name, for the user.
+    fn step_bound_name(&self) -> &'static str {
+        match self.solver {
+            SolverChoice::Rk4 => "rk4_step",
+            SolverChoice::Adaptive { .. } => "max_step",
+        }
+    }
+
+    /// What the plant's equations read of this structure with parameters `p`.
+    pub fn physics(&self, p: &Parameters) -> Physics {
+        Physics {
+            turbine: self.turbine,
+            penstock: self.penstock,
+            shaft: self.shaft,
+            speed_reference: self.speed_reference,
+            a_qs: self.quasi_static_opening(p),
+        }
+    }
+
+    /// The threshold of §4.5 the equations use: `opening_qs`, raised for RK4
+    /// to rk4_step/T (T the flow equation's water starting time) so that the
+    /// bounded relaxation rate, at most about 2.5/(T*a_qs) for heads up to
+    /// 1.5 pu, stays inside RK4's stability interval (2.78/rk4_step).
+    fn quasi_static_opening(&self, p: &Parameters) -> f64 {
+        if self.solver != SolverChoice::Rk4 || !uses_orifice_flow(self.turbine, self.penstock) {
+            return self.opening_qs;
+        }
+        let T = match (self.turbine, self.penstock) {
+            (TurbineModel::Euler, PenstockModel::Rigid) => p.T_wt + p.m() * p.r() * p.T_w,
+            (TurbineModel::Euler, _) => p.T_wt,
+            _ => p.T_w,
+        };
+        self.opening_qs.max(self.rk4_step / T)
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Simulator {
     pub ode: PlantOde,
+    /// The structure the plant was built from, the solver's settings with it.
+    structure: Structure,
     x: [f64; NX_MAX],
     t: f64,
     solver: Solver,
@@ -119,7 +173,7 @@ impl Simulator {
     /// A fixed step that makes a decaying mode of the operating point grow
     /// would give silently wrong results: refuse it, naming the step to use.
     fn check_rk4_step(&self) -> Result<(), String> {
-        let h = self.ode.max_step(self.t);
+        let h = self.structure.step_bound().min(self.ode.max_step(self.t));
         let jac = jacobian(&self.ode, self.t, self.states());
         match rk4_unstable_mode(&jac, h) {
             None => Ok(()),
@@ -146,7 +200,8 @@ impl Simulator {
 
     fn build(p: Parameters, s: Structure, inputs: Inputs, t0: f64) -> Result<Simulator, String> {
         p.validate(&s).map_err(|InvalidParameter(m)| m)?;
-        let ode = PlantOde::new(p, s, inputs);
+        let physics = s.physics(&p);
+        let ode = PlantOde::new(p, physics, inputs, s.step_bound());
         let n = ode.dim();
         let solver = match s.solver {
             SolverChoice::Adaptive { tol } => {
@@ -165,6 +220,7 @@ impl Simulator {
         };
         Ok(Simulator {
             ode,
+            structure: s,
             x: [0.0; NX_MAX],
             t: t0,
             solver,
@@ -369,7 +425,8 @@ impl Simulator {
     /// change is a step of the boundary conditions, tracked through the wave
     /// history like an input step; omega_best follows a new head.
     pub fn set_tunables(&mut self, p: Parameters) -> Result<(), String> {
-        p.validate(&self.ode.s).map_err(|InvalidParameter(m)| m)?;
+        p.validate(&self.structure)
+            .map_err(|InvalidParameter(m)| m)?;
         if p != self.ode.p {
             let n = self.ode.dim();
             self.ode.mark_change(self.t, &self.x[..n]);
@@ -418,20 +475,33 @@ impl Simulator {
 
     /// Advance to `t_end` with the inputs on their ramps.
     fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
-        let planned = ((t_end - self.t) / self.ode.s.step_bound()).ceil();
+        let bound = self.structure.step_bound();
+        let planned = ((t_end - self.t) / bound).ceil();
         let budget = (STEP_BUDGET_FACTOR * planned).max(MIN_STEP_BUDGET as f64) as u64;
-        self.ode.steps_left = budget;
-        self.ode.steps_budget = budget;
         let n = self.ode.dim();
         let x = &mut self.x[..n];
+        let mut ode = StepBudget::new(&mut self.ode, budget);
         let outcome = match &mut self.solver {
-            Solver::Adaptive(s) => s.advance(&mut self.ode, self.t, x, t_end),
-            Solver::Fixed(s) => s.advance(&mut self.ode, self.t, x, t_end),
+            Solver::Adaptive(s) => s.advance(&mut ode, self.t, x, t_end),
+            Solver::Fixed(s) => s.advance(&mut ode, self.t, x, t_end),
         };
+        let spent = ode.spent();
         match outcome {
             Outcome::Reached => {
                 self.t = t_end;
                 Ok(())
+            }
+            Outcome::Stopped { t } if spent => {
+                self.t = t;
+                let name = self.structure.step_bound_name();
+                Err(StepError {
+                    t,
+                    message: format!(
+                        "{budget} internal steps spent at t = {t} s without reaching the end of the communication step: \
+                         the plant is far stiffer here than {name} = {bound} s suggests (time constants such as T_e, C_s, T_G \
+                         far below the others); take shorter communication steps, or check the parameters"
+                    ),
+                })
             }
             Outcome::Stopped { t } => {
                 self.t = t;
@@ -526,13 +596,5 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
             "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (pump mode is not modelled)"
         ),
         StopReason::NotFinite => format!("the plant state became non-finite after t = {t} s"),
-        StopReason::TooMuchWork {
-            steps,
-            bound: (name, step),
-        } => format!(
-            "{steps} internal steps spent at t = {t} s without reaching the end of the communication step: \
-             the plant is far stiffer here than {name} = {step} s suggests (time constants such as T_e, C_s, T_G \
-             far below the others); take shorter communication steps, or check the parameters"
-        ),
     }
 }

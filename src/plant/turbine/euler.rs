@@ -1,8 +1,10 @@
 //! Euler turbine equations (Nielsen; docs/model.md §4, decisions D1, D2, D7).
 #![allow(non_snake_case)]
 
-use super::through_opening;
+use super::{orifice_flow_rate, through_opening, Constants, Hydraulics, Instant};
 use crate::numerics::dual::Real;
+use crate::plant::penstock::{Inlet, LowerEnd};
+use crate::plant::Parameters;
 
 /// Turbine constants and the bases it needs, precomputed once.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,6 +56,46 @@ impl Euler {
         }
     }
 
+    /// The runner on the penstock (§4.1): q = r*q_t from the state, whose
+    /// flow equation is driven by m*h less the centrifugal head; on the
+    /// rigid penstock the column shares it, so its water starting time adds
+    /// m*r*T_w and h takes the column's inertia off the inlet's head.
+    pub fn hydraulics<R: Real>(
+        &self,
+        p: &Parameters,
+        c: &Constants,
+        inlet: &Inlet<R>,
+        at: Instant<R>,
+    ) -> Hydraulics<R> {
+        let kappa = at.g / c.r;
+        let q_t = at.flow;
+        let q = q_t * c.r;
+        let cent = self.centrifugal_head(at.omega);
+        let head = inlet.head(q);
+        let (d_flow, h) = match inlet.end {
+            LowerEnd::Rigid => {
+                let T = p.T_wt + c.m * c.r * p.T_w;
+                let d_flow = orifice_flow_rate(T, kappa, head * c.m - cent, q_t, c.a_qs);
+                (d_flow, head - d_flow * (p.T_w * c.r))
+            }
+            LowerEnd::Wave { .. } | LowerEnd::Lumped { .. } => (
+                orifice_flow_rate(p.T_wt, kappa, head * c.m - cent, q_t, c.a_qs),
+                head,
+            ),
+        };
+        let h_t = h * c.m;
+        let power = self.power(q_t, kappa, at.omega, c.a_qs);
+        Hydraulics {
+            q,
+            h,
+            q_t,
+            h_t,
+            d_flow,
+            P_m: power.P_m,
+            eta_h: self.eta_h(power.m_s, at.omega, h_t),
+        }
+    }
+
     /// eta_h = (m_s - psi*omega)*omega/h_t (0 without head).
     pub fn eta_h<R: Real>(&self, m_s: R, omega: R, h_t: R) -> R {
         if h_t.re() > 0.0 {
@@ -92,6 +134,73 @@ mod tests {
         // and the momentum equation is at rest there without friction (D1).
         let q_t = e.steady_flow(1.0, 1.0, 1.0, 0.9, 0.0, 1.0);
         assert!((q_t - 1.0).abs() < 1e-15);
+    }
+
+    /// The rated point of §4.1 on a rigid penstock without losses, in
+    /// equilibrium: h_j = x_st at the rated head, opening kappa = 1.
+    fn rated() -> (Parameters, Constants, Inlet<f64>, Instant) {
+        let p = Parameters::default();
+        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
+        let inlet = Inlet {
+            f_p0: 0.0,
+            f_p1: 0.0,
+            Z_0: p.Z_0(),
+            x_st: p.H_Rt / p.H_R,
+            q_hr: 0.0,
+            end: LowerEnd::Rigid,
+        };
+        let at = Instant {
+            g: p.Q_Rt / p.Q_R,
+            omega: 1.0,
+            flow: 1.0,
+        };
+        (p, c, inlet, at)
+    }
+
+    #[test]
+    fn hydraulics_at_the_rated_point() {
+        // q_t = h_t = omega = kappa = 1: the rated flow Q_Rt and head H_Rt,
+        // P_m = 1 (so T_m = 1), eta_h = xi/cos(alpha_1R) - psi, at rest.
+        let (p, c, inlet, at) = rated();
+        let e = Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma);
+        let hy = e.hydraulics(&p, &c, &inlet, at);
+        assert!((hy.q * p.Q_R - p.Q_Rt).abs() < 1e-12);
+        assert!((hy.h * p.H_R - p.H_Rt).abs() < 1e-12);
+        assert!((hy.q_t - 1.0).abs() < 1e-15 && (hy.h_t - 1.0).abs() < 1e-15);
+        assert!((hy.P_m - 1.0).abs() < 1e-14);
+        let eta_R = p.xi / p.alpha_1R.cos() - p.psi;
+        assert!((hy.eta_h - eta_R).abs() < 1e-14);
+        assert!(hy.d_flow.abs() < 1e-15);
+    }
+
+    #[test]
+    fn rigid_column_shares_the_flow_state() {
+        // Off equilibrium (§4.1): (T_wt + m*r*T_w)*dq_t/dt =
+        // m*(h_j - f_p1*q|q|) - q_t^2/kappa^2 - sigma*(omega^2 - 1) and
+        // h = h_j - f_p1*q|q| - T_w*dq/dt, with q = r*q_t.
+        let (p, c, mut inlet, _) = rated();
+        inlet.f_p1 = p.f_p1;
+        let (g, omega, q_t) = (0.7, 1.05, 0.8);
+        let e = Euler::new(p.psi, p.xi, p.alpha_1R, p.sigma);
+        let hy = e.hydraulics(
+            &p,
+            &c,
+            &inlet,
+            Instant {
+                g,
+                omega,
+                flow: q_t,
+            },
+        );
+        let (r, m) = (p.Q_Rt / p.Q_R, p.H_R / p.H_Rt);
+        let (kappa, q) = (g / r, r * q_t);
+        let h_j = inlet.x_st;
+        let drive =
+            m * (h_j - p.f_p1 * q * q) - (q_t / kappa).powi(2) - p.sigma * (omega * omega - 1.0);
+        let dq_t = drive / (p.T_wt + m * r * p.T_w);
+        assert!((hy.d_flow - dq_t).abs() < 1e-14, "{} vs {dq_t}", hy.d_flow);
+        let h = h_j - p.f_p1 * q * q - p.T_w * r * dq_t;
+        assert!((hy.h - h).abs() < 1e-14 && (hy.h_t - m * h).abs() < 1e-14);
     }
 
     #[test]

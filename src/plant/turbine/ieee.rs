@@ -3,8 +3,40 @@
 //! stay finite at g = 0.
 #![allow(non_snake_case)]
 
+use super::{ieee_power, orifice_flow_rate, Constants, Hydraulics, Instant};
 use crate::numerics::dual::Real;
 use crate::numerics::roots::brent;
+use crate::plant::penstock::{Inlet, LowerEnd};
+use crate::plant::Parameters;
+
+/// q = g*sqrt(h) on the penstock (§4.2), and P_m: the flow is the rigid
+/// column's state, or the root of the loop with the wave or the lumped tanh.
+pub fn hydraulics<R: Real>(
+    p: &Parameters,
+    c: &Constants,
+    inlet: &Inlet<R>,
+    at: Instant<R>,
+) -> Hydraulics<R> {
+    let g = at.g;
+    let (q, d_flow, h) = match inlet.end {
+        LowerEnd::Rigid => {
+            let q = at.flow;
+            let drive = inlet.head(q);
+            let d_flow = orifice_flow_rate(p.T_w, g, drive, q, c.a_qs);
+            (q, d_flow, drive - d_flow * p.T_w)
+        }
+        LowerEnd::Wave { W_plus } => {
+            let q = flow_travelling_wave(g, inlet.Z_0, inlet.f_p1, W_plus);
+            (q, R::cst(0.0), inlet.head(q))
+        }
+        LowerEnd::Lumped { Z_0_y } => {
+            let q = flow_lumped(g, inlet.f_p0, inlet.f_p1, inlet.x_st, inlet.q_hr, Z_0_y);
+            (q, R::cst(0.0), inlet.head(q))
+        }
+    };
+    let P_m = ieee_power(p.A_t, p.q_nl, p.D_t, h, q, g, at.omega);
+    c.hydraulics(q, h, d_flow, P_m)
+}
 
 /// Travelling wave: q = g*sqrt(h), h = W - Z_0*q - f_p1*q^2 with
 /// W = W+(t - T_e). The quadratic's non-negative root, written without
@@ -90,6 +122,48 @@ mod tests {
             assert!((q - g * h.sqrt()).abs() < 1e-15, "{q}");
         }
         assert_eq!(flow_lumped(0.0, 0.036, 0.049, 1.0, 0.5, 0.0), 0.0);
+    }
+
+    #[test]
+    fn hydraulics_at_the_design_point() {
+        // g = h = omega = 1: q = g*sqrt(h) = 1 with each penstock, the wave
+        // arriving W+ = h + Z_0*q + f_p1*q^2, the lumped tanh at rest (y = 0),
+        // the rigid column at rest.
+        let p = Parameters::default();
+        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
+        let Z_0 = p.Z_0();
+        let at = Instant {
+            g: 1.0,
+            omega: 1.0,
+            flow: 1.0,
+        };
+        let inlet = |end| Inlet {
+            f_p0: p.f_p0,
+            f_p1: p.f_p1,
+            Z_0,
+            x_st: 1.0 + p.f_p1,
+            q_hr: 1.0,
+            end,
+        };
+        // P_m = A_t*h*(q - q_nl) at rated speed.
+        let P_m = p.A_t * (1.0 - p.q_nl);
+        let eta_h = crate::plant::turbine::eta_h_by_hand(&p, P_m, 1.0, 1.0);
+        for end in [
+            LowerEnd::Rigid,
+            LowerEnd::Wave {
+                W_plus: 1.0 + Z_0 + p.f_p1,
+            },
+            LowerEnd::Lumped { Z_0_y: 0.0 },
+        ] {
+            let hy = hydraulics(&p, &c, &inlet(end), at);
+            assert!(
+                (hy.q - 1.0).abs() < 1e-14 && (hy.h - 1.0).abs() < 1e-14,
+                "{end:?}: {hy:?}"
+            );
+            assert!((hy.q_t - p.Q_R / p.Q_Rt).abs() < 1e-14);
+            assert!((hy.P_m - P_m).abs() < 1e-14 && (hy.eta_h - eta_h).abs() < 1e-14);
+            assert!(hy.d_flow.abs() < 1e-15);
+        }
     }
 
     #[test]

@@ -1,4 +1,8 @@
-//! The four turbine models of docs/model.md §4.
+//! The four turbine models of docs/model.md §4. Each model exposes one
+//! function, `hydraulics`, that turns the instant (opening, speed, its flow
+//! state) and, for Euler and IEEE, the waterway at the inlet into the same
+//! `Hydraulics`: the right-hand side then dispatches once on the model, and
+//! a new model is one more file with one more such function.
 #![allow(non_snake_case)]
 
 pub mod euler;
@@ -6,7 +10,81 @@ pub mod hygov;
 pub mod ieee;
 pub mod linearised;
 
+use super::Parameters;
 use crate::numerics::dual::Real;
+
+/// What a turbine model gives the right-hand side at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Hydraulics<R = f64> {
+    /// Flow and head at the turbine, plant base.
+    pub q: R,
+    pub h: R,
+    /// The same in the turbine base.
+    pub q_t: R,
+    pub h_t: R,
+    /// Rate of the FLOW state (zero where the flow is algebraic).
+    pub d_flow: R,
+    pub P_m: R,
+    pub eta_h: R,
+}
+
+/// The turbine's inputs at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Instant<R = f64> {
+    /// Guide vane opening, max(g_state, 0).
+    pub g: R,
+    pub omega: R,
+    /// The FLOW state: q_t (Euler), q (IEEE on the rigid penstock, Hygov),
+    /// x (Linearised); unused where the flow is algebraic.
+    pub flow: R,
+}
+
+/// The plant constants the models read besides their own parameters,
+/// computed once per plant: P_R takes a cosine, and a_qs depends on the
+/// solver (`Structure::physics`), which the models need not know.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constants {
+    /// r = Q_Rt/Q_R and m = H_R/H_Rt (docs/model.md §1).
+    pub r: f64,
+    pub m: f64,
+    /// P_R and the hydraulic power of the plant base, for eta_h.
+    pub P_R: f64,
+    pub P_hyd_base: f64,
+    /// Opening below which the flow's time constant is bounded (§4.5, D9).
+    pub a_qs: f64,
+}
+
+impl Constants {
+    pub fn new(p: &Parameters, a_qs: f64) -> Constants {
+        Constants {
+            r: p.r(),
+            m: p.m(),
+            P_R: p.P_R(),
+            P_hyd_base: p.P_hyd_base(),
+            a_qs,
+        }
+    }
+
+    /// Flow and head in both bases, with eta_h = P_m/(q*h) in pu of the
+    /// hydraulic power (0 without it): the models whose power is not the
+    /// Euler runner's (IEEE, Hygov, Linearised).
+    fn hydraulics<R: Real>(&self, q: R, h: R, d_flow: R, P_m: R) -> Hydraulics<R> {
+        let hydraulic = q * h;
+        Hydraulics {
+            q,
+            h,
+            q_t: q / self.r,
+            h_t: h * self.m,
+            d_flow,
+            P_m,
+            eta_h: if hydraulic.re() > 0.0 {
+                P_m * self.P_R / (hydraulic * self.P_hyd_base)
+            } else {
+                R::cst(0.0)
+            },
+        }
+    }
+}
 
 /// Default opening below which the turbine flow's fastest time constant is
 /// bounded (docs/model.md §4.5, D9; the parameter `opening_qs`).
@@ -51,6 +129,14 @@ pub fn through_opening<R: Real>(q: R, a: R, a_qs: f64) -> R {
 /// damping acts on the deviation from rated speed).
 pub fn ieee_power<R: Real>(A_t: f64, q_nl: f64, D_t: f64, h: R, q: R, g: R, omega: R) -> R {
     h * (q - q_nl) * A_t - g * (omega - 1.0) * D_t
+}
+
+/// eta_h of the IEEE, Hygov and Linearised models by hand: P_m/(q*h) in pu
+/// of the hydraulic power, P_R/(rho*g*Q_R*H_R) = eta_R*Q_Rt*H_Rt/(Q_R*H_R).
+#[cfg(test)]
+fn eta_h_by_hand(p: &Parameters, P_m: f64, q: f64, h: f64) -> f64 {
+    let eta_R = p.xi / p.alpha_1R.cos() - p.psi;
+    P_m / (q * h) * eta_R * p.Q_Rt * p.H_Rt / (p.Q_R * p.H_R)
 }
 
 #[cfg(test)]

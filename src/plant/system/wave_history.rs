@@ -222,7 +222,7 @@ impl PlantOde {
     pub(super) fn record(&mut self, step: &dyn DenseOutput) {
         let (t0, h) = (step.t0(), step.h());
         let t1 = t0 + h;
-        // A kink reached: the step was cut to land on it (max_step).
+        // A kink reached: the step was cut to land on it (`wave_step_bound`).
         let at_break = self
             .pending
             .front()

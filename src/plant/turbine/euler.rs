@@ -60,6 +60,7 @@ impl Euler {
     /// flow equation is driven by m*h less the centrifugal head; on the
     /// rigid penstock the column shares it, so its water starting time adds
     /// m*r*T_w and h takes the column's inertia off the inlet's head.
+    #[inline]
     pub fn hydraulics<R: Real>(
         &self,
         p: &Parameters,

@@ -7,6 +7,7 @@ use crate::numerics::dual::Real;
 use crate::plant::Parameters;
 
 /// The column's flow q (the state) and the IEEE power at its head (§4.3).
+#[inline]
 pub fn hydraulics<R: Real>(p: &Parameters, c: &Constants, at: Instant<R>) -> Hydraulics<R> {
     let q = at.flow;
     let (d_flow, h) = flow_and_head(p.T_w, p.h_0, at.g, q, c.a_qs);

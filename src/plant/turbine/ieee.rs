@@ -11,6 +11,7 @@ use crate::plant::Parameters;
 
 /// q = g*sqrt(h) on the penstock (§4.2), and P_m: the flow is the rigid
 /// column's state, or the root of the loop with the wave or the lumped tanh.
+#[inline]
 pub fn hydraulics<R: Real>(
     p: &Parameters,
     c: &Constants,

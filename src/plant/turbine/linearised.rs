@@ -8,6 +8,7 @@ use crate::plant::Parameters;
 
 /// The lag state x and the power, flow and head it gives (§4.4); speed
 /// and head play no part.
+#[inline]
 pub fn hydraulics<R: Real>(p: &Parameters, c: &Constants, at: Instant<R>) -> Hydraulics<R> {
     let x = at.flow;
     let (q, h) = flow_and_head(at.g, x);

@@ -1,19 +1,10 @@
-//! VSHP.fmu from the interface table (src/model/variables.rs): this FMU's
+//! VSHP.fmu from the interface table (crates/vshp-variables): this FMU's
 //! metadata; `fmu-pack` writes modelDescription.xml, the GUID and the
 //! documentation page, builds the binary for the target and packages
 //! target/fmu/VSHP.fmu (see there).
 
-#[allow(dead_code)] // `Var` and TANH_ORDER_MAX are for the runtime.
-#[path = "src/model/variables.rs"]
-mod variables;
-
-/// What the table sees as `super::vardef`.
-mod vardef {
-    pub use fmu_pack::vardef::*;
-}
-
 use fmu_pack::{Binary, Fmu, Page};
-use variables::{EVENT_INDICATORS, UNITS, VARIABLES};
+use vshp_variables::{EVENT_INDICATORS, UNITS, VARIABLES};
 
 const DESCRIPTION: &str =
     "Variable speed hydropower plant: waterway (headrace tunnel, surge tank, \
@@ -95,7 +86,7 @@ result = simulate_fmu('VSHP.fmu', stop_time=300, output_interval=0.01, input=inp
 }
 
 fn main() {
-    for path in ["src", "build.rs", "Cargo.toml", "Cargo.lock"] {
+    for path in ["src", "crates", "build.rs", "Cargo.toml", "Cargo.lock"] {
         println!("cargo:rerun-if-changed={path}");
     }
     let body = page_body();

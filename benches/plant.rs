@@ -19,9 +19,9 @@ use std::time::{Duration, Instant};
 
 use common::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use vshp::numerics::dopri5::Dopri5;
-use vshp::numerics::rk4::Rk4;
-use vshp::numerics::{Integrator, OdeSystem, Outcome};
+use numerics::dopri5::Dopri5;
+use numerics::rk4::Rk4;
+use numerics::{Integrator, OdeSystem, Outcome};
 use vshp::plant::{PenstockModel, Simulator, SolverChoice, TurbineModel};
 
 /// Mid-transient instant of S2 at which the step benchmarks start.

@@ -1,22 +1,11 @@
-//! Generator.fmu from its interface table (src/variables.rs): this FMU's
+//! Generator.fmu from its interface table (generator/variables): this FMU's
 //! metadata; `fmu-pack` writes modelDescription.xml, the GUID and the
 //! documentation page, builds the binary and packages target/fmu/Generator.fmu.
 //!
 //! The binary is built by the nested `cargo rustc --crate-type cdylib
-//! --features fmu-exports` of this crate alone in its own target directory:
-//! there the `vshp` dependency is built without its default `fmu-exports`
-//! feature, so the library exports only the generator's fmi2* symbols (in
-//! the outer workspace build the features of `vshp` are unified with the
-//! root package's, which exports VSHP's).
-
-#[allow(dead_code)]
-#[path = "src/variables.rs"]
-mod variables;
-
-/// What the table sees as `super::vardef`.
-mod vardef {
-    pub use fmu_pack::vardef::*;
-}
+//! --features fmu-exports` of this crate alone in its own target directory,
+//! so that no build of the workspace ever links a library with the
+//! generator's fmi2* symbols next to VSHP's.
 
 use fmu_pack::vardef::UnitDef;
 use fmu_pack::{Binary, Fmu, Page};
@@ -41,7 +30,7 @@ guard down to the turbine's power P_turbine and the turbine's capability P_avail
 above it); P_g follows the set-point through a first-order lag; per unit on the plant's bases",
     generation_tool: concat!("vshp-generator ", env!("CARGO_PKG_VERSION"), " build.rs"),
     units: &[base_unit("1", 0), base_unit("s", 1), base_unit("1/s", -1)],
-    variables: variables::VARIABLES,
+    variables: generator_variables::VARIABLES,
     can_interpolate_inputs: true,
     max_output_derivative_order: 0,
     directional_derivatives: false,
@@ -90,9 +79,10 @@ T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| &lt;= P_rate\n</pr
 fn main() {
     for path in [
         "src",
+        "variables",
         "build.rs",
         "Cargo.toml",
-        "../src/fmi2",
+        "../crates",
         "../Cargo.lock",
     ] {
         println!("cargo:rerun-if-changed={path}");

@@ -1,22 +1,29 @@
 //! Variable speed hydropower plant as an FMI 2.0 Co-Simulation FMU.
 //!
 //! Layers, after the Modelica Reference-FMUs: `plant` is the physics (knows
-//! nothing of FMI), `numerics` the generic integrators and delay line, `model`
-//! the interface table and the glue between the two, and `fmi2` the thin C ABI
-//! and state machine (knows nothing of hydropower).
+//! nothing of FMI), the `numerics` crate the generic integrators and delay
+//! line, `model` the glue between the interface table (crate
+//! `vshp-variables`) and the plant, and the `fmi2-export` crate the thin C
+//! ABI and state machine (knows nothing of hydropower). Only `exports`, the
+//! expansion of the export macro, is `unsafe`.
+#![deny(unsafe_code)]
 
-pub mod fmi2;
+/// The numerics crate under the path the plant has always used
+/// (`crate::numerics::...`).
+pub use numerics;
+
+#[forbid(unsafe_code)]
 pub mod model;
-pub mod numerics;
+#[forbid(unsafe_code)]
 pub mod plant;
 
 /// The model the C ABI serves.
 pub type Model = model::Hydro;
 
 /// The exported FMI 2.0 functions of VSHP.fmu, behind the default feature
-/// `fmu-exports`: a crate that links this one for its generic FMI layer
-/// (`fmi2`, `export_fmi2!`) turns it off so that it exports only its own.
+/// `fmu-exports`.
 #[cfg(feature = "fmu-exports")]
+#[allow(unsafe_code)]
 pub mod exports {
-    crate::export_fmi2!(crate::Model);
+    fmi2_export::export_fmi2!(crate::Model);
 }

@@ -11,7 +11,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{c_char, c_void, CString};
 
-use vshp::fmi2::abi::{self, fmi2CallbackFunctions};
+use fmi2_export::fmi2::{self as abi, fmi2CallbackFunctions};
 use vshp::model::variables::Var;
 
 /// The crate's exported C entry points (the FMU binary's symbols).
@@ -104,7 +104,7 @@ fn s2_allocations(
         componentEnvironment: std::ptr::null_mut(),
     };
     let name = CString::new("alloc").unwrap();
-    let guid = CString::new(<vshp::Model as vshp::fmi2::model::FmuModel>::GUID).unwrap();
+    let guid = CString::new(<vshp::Model as fmi2_export::model::FmuModel>::GUID).unwrap();
     let res = CString::new("file:///tmp").unwrap();
     let (mut total, mut first) = (0, None);
     // SAFETY: the calls follow the FMI 2.0 state machine on one instance.

@@ -4,9 +4,9 @@
 
 use std::mem::{align_of, offset_of, size_of};
 
+use fmi2_export::fmi2 as types;
 use fmi_sys::fmi2 as h;
 use vshp::exports as abi;
-use vshp::fmi2::abi as types;
 
 const _: h::fmi2GetTypesPlatformTYPE = Some(abi::fmi2GetTypesPlatform);
 const _: h::fmi2GetVersionTYPE = Some(abi::fmi2GetVersion);

@@ -1,7 +1,7 @@
 //! The committed modelDescription/modelDescription.xml is what build.rs
 //! generates from the interface table, and the library serves its GUID.
 
-use vshp::fmi2::model::FmuModel;
+use fmi2_export::model::FmuModel;
 
 fn generated() -> String {
     std::fs::read_to_string(env!("VSHP_MODEL_DESCRIPTION"))

@@ -1,4 +1,4 @@
-//! Robustness of the FMU through its real C ABI (`vshp::fmi2::abi`), as a host
+//! Robustness of the FMU through its real C ABI (`fmi2_export::fmi2`), as a host
 //! would call it (docs/robustness.md): the bad-input matrix, fault scenarios, a soak,
 //! threads, and damaged serialized states. docs/robustness.md lists what each
 //! test checks and the counts measured.
@@ -16,14 +16,14 @@ use std::ptr;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use vshp::exports::*;
-use vshp::fmi2::abi::{
+use fmi2_export::build_shared::{fnv1a64, FNV_BASIS};
+use fmi2_export::fmi2::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2CoSimulation, fmi2Component,
     fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String,
 };
-use vshp::fmi2::build_shared::{fnv1a64, FNV_BASIS};
-use vshp::fmi2::model::FmuModel;
-use vshp::fmi2::vardef::{Causality, Kind, VarDef, Variability};
+use fmi2_export::model::FmuModel;
+use fmi2_export::vardef::{Causality, Kind, VarDef, Variability};
+use vshp::exports::*;
 use vshp::model::variables::{Var, VARIABLES};
 use vshp::Model;
 

@@ -1,5 +1,5 @@
 //! A thin FMI 2.0 Co-Simulation host in Rust: the function table either
-//! straight from the rlib's exported C functions (`vshp::fmi2::abi`) or from
+//! straight from the rlib's exported C functions (`fmi2_export::fmi2`) or from
 //! the packaged FMU's binary, dlopened like any FMI importer does.
 #![allow(dead_code, non_snake_case)]
 
@@ -7,7 +7,7 @@ use std::ffi::{c_char, c_void, CString};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use vshp::fmi2::abi::{self, fmi2CallbackFunctions, fmi2Component};
+use fmi2_export::fmi2::{self as abi, fmi2CallbackFunctions, fmi2Component};
 use vshp::model::variables::Var;
 
 type Status = u32;
@@ -120,7 +120,7 @@ pub fn unpack_fmu(fmu: &Path, tag: &str) -> (PathBuf, String) {
 
 /// The rlib's GUID (the one compiled into `vshp`).
 pub fn rlib_guid() -> String {
-    <vshp::Model as vshp::fmi2::model::FmuModel>::GUID.to_string()
+    <vshp::Model as fmi2_export::model::FmuModel>::GUID.to_string()
 }
 
 /// Quiet logger. The standard's logger is variadic; the FMU always calls it

@@ -6,7 +6,7 @@ pub mod host;
 
 use std::cell::Cell;
 
-use vshp::numerics::{DenseOutput, Flow, OdeSystem};
+use numerics::{DenseOutput, Flow, OdeSystem};
 use vshp::plant::{
     Inputs, Parameters, PenstockModel, PlantOde, Simulator, SolverChoice, Structure, TurbineModel,
 };

@@ -10,17 +10,16 @@
 //! the result. The nested build runs the build scripts again with
 //! `FMU_NESTED_BUILD` set, which then only write the XML and the GUID;
 //! identical sources give the identical GUID.
+#![forbid(unsafe_code)]
 
 mod archive;
 mod cargo;
 mod page;
 mod xml;
 
-#[path = "../../src/fmi2/vardef.rs"]
-pub mod vardef;
-
-#[path = "../../src/fmi2/build_shared.rs"]
-mod shared;
+use fmi2_export::build_shared as shared;
+/// The interface table's types, from the FMI layer the runtime uses too.
+pub use fmi2_export::vardef;
 
 pub use archive::merge;
 pub use cargo::Binary;

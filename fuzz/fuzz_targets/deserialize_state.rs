@@ -12,7 +12,7 @@ use std::ptr;
 
 use common::*;
 use libfuzzer_sys::fuzz_target;
-use vshp::fmi2::build_shared::{fnv1a64, FNV_BASIS};
+use fmi2_export::build_shared::{fnv1a64, FNV_BASIS};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else {

@@ -11,7 +11,7 @@ mod common;
 
 use common::*;
 use libfuzzer_sys::fuzz_target;
-use vshp::fmi2::vardef::{Causality, Kind, VarDef, Variability};
+use fmi2_export::vardef::{Causality, Kind, VarDef, Variability};
 
 unsafe fn set(c: fmi2Component, v: &VarDef, x: f64) -> fmi2Status {
     if std::env::var_os("VSHP_FUZZ_VERBOSE").is_some() {

@@ -26,8 +26,8 @@
 //! then ramped back; it lasts seconds, so like the virtual inertia it comes
 //! after the capability bound.
 
-use vshp::numerics::dopri5::Dopri5;
-use vshp::numerics::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
+use numerics::dopri5::Dopri5;
+use numerics::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
 
 /// Tunable settings of the controls, per unit of the unit's rating.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -13,18 +13,19 @@
 //! through a rate-limited first-order lag; the grid receives `P_e = P_g`
 //! (lossless).
 //! The physics is in [`converter`]; every FMI rule is checked by the generic
-//! layer of the `vshp` crate, which this crate links without its hydropower
-//! exports (`default-features = false`).
+//! layer `fmi2-export`, the integrator is the `numerics` crate's. Only
+//! `exports`, the expansion of the export macro, is `unsafe`.
+#![deny(unsafe_code)]
 
+#[forbid(unsafe_code)]
 pub mod converter;
-#[allow(dead_code)]
-pub mod variables;
-
-pub use vshp::fmi2::vardef;
+/// The interface table, a crate of its own so that build.rs can read it.
+pub use generator_variables as variables;
 
 use converter::{Boost, Ffr, Inputs, Params, Signals, NX, P_G as X_P_G};
-use vshp::fmi2::model::{FmuModel, Phase, StepStatus};
-use vshp::fmi2::vardef::VarDef;
+use fmi2_export::codec::{Reader, Writer};
+use fmi2_export::model::{FmuModel, Phase, StepStatus};
+use fmi2_export::vardef::VarDef;
 
 use variables::*;
 
@@ -157,6 +158,9 @@ impl FmuModel for Converter {
     const VARIABLES: &'static [VarDef] = VARIABLES;
     const GUID: &'static str = env!("GENERATOR_GUID");
     const CAN_INTERPOLATE_INPUTS: bool = true;
+    /// The magic of the states VSHP.fmu writes too, so that the states stay
+    /// byte for byte those of earlier versions.
+    const STATE_MAGIC: [u8; 8] = *b"VSHPSTAT";
     /// 4: the FFR's state.
     const STATE_VERSION: u32 = 4;
 
@@ -285,8 +289,8 @@ impl FmuModel for Converter {
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let scalars = [self.time, self.tolerance, self.h_next];
-        for v in self
-            .values
+        let mut w = Writer(out);
+        self.values
             .iter()
             .chain(&self.rate)
             .chain(&self.anchor)
@@ -294,10 +298,8 @@ impl FmuModel for Converter {
             .chain(&boost_to_floats(&self.boost))
             .chain(&ffr_to_floats(&self.ffr))
             .chain(&scalars)
-        {
-            out.extend_from_slice(&v.to_le_bytes());
-        }
-        out.push(u8::from(self.initialised));
+            .for_each(|&v| w.f64(v));
+        w.u8(u8::from(self.initialised));
     }
 
     fn deserialize(bytes: &[u8]) -> Result<Self, String> {
@@ -309,10 +311,10 @@ impl FmuModel for Converter {
                 8 * FLOATS + 1
             ));
         }
-        let f: Vec<f64> = bytes[..8 * FLOATS]
-            .chunks_exact(8)
-            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
-            .collect();
+        let mut r = Reader::new(bytes);
+        let f = (0..FLOATS)
+            .map(|_| r.f64())
+            .collect::<Result<Vec<f64>, _>>()?;
         if let Some(v) = f.iter().find(|v| !v.is_finite()) {
             return Err(format!("serialized state holds the non-finite value {v}"));
         }
@@ -403,8 +405,12 @@ fn ffr_from_floats(f: [f64; NF]) -> Result<Ffr, String> {
     }
 }
 
+/// The fmi2* symbols, only in the nested FMU build (see build.rs).
 #[cfg(feature = "fmu-exports")]
-vshp::export_fmi2!(crate::Converter);
+#[allow(unsafe_code)]
+pub mod exports {
+    fmi2_export::export_fmi2!(crate::Converter);
+}
 
 #[cfg(test)]
 mod tests {

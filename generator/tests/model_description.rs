@@ -3,7 +3,7 @@
 
 use std::fs;
 
-use vshp::fmi2::model::FmuModel;
+use fmi2_export::model::FmuModel;
 
 fn generated() -> String {
     fs::read_to_string(env!("GENERATOR_MODEL_DESCRIPTION")).expect("build.rs wrote the XML")

@@ -1,12 +1,10 @@
 //! The glue between the interface table and the plant: maps value references
 //! to parameters, inputs and outputs, and implements what the FMI layer needs.
 
-mod codec;
-pub mod variables;
+pub use fmi2_export::vardef;
+/// The interface table, a crate of its own so that build.rs can read it.
+pub use vshp_variables as variables;
 
-pub use crate::fmi2::vardef;
-
-use crate::fmi2::model::{FmuModel, Phase, StepStatus};
 use crate::numerics::dual::Real;
 use crate::plant::governor::{GovernorParams, Windup};
 use crate::plant::simulator::{DynamicState, OUTPUT_RATE_STEP};
@@ -16,7 +14,8 @@ use crate::plant::{
     Inputs, Outputs, Parameters, PenstockModel, ShaftModel, Simulator, SolverChoice,
     SpeedReference, Structure, TurbineModel,
 };
-use codec::{Reader, Writer};
+use fmi2_export::codec::{Reader, Writer};
+use fmi2_export::model::{FmuModel, Phase, StepStatus};
 use variables::{Var, VARIABLES};
 
 const _: () = assert!(variables::TANH_ORDER_MAX == crate::plant::TANH_ORDER_MAX);
@@ -381,7 +380,10 @@ impl FmuModel for Hydro {
     const MODEL_EXCHANGE: bool = true;
     const DIRECTIONAL_DERIVATIVES: bool = true;
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
-    /// 4: the parameter R_p and the droop's load reference g_0.
+    const STATE_MAGIC: [u8; 8] = *b"VSHPSTAT";
+    /// 2: the model bytes may carry more of the model's state; 3: the
+    /// parameters opening_qs and rk4_step, and a wave history read by another
+    /// interpolation; 4: the parameter R_p and the droop's load reference g_0.
     const STATE_VERSION: u32 = 4;
 
     fn new() -> Self {

@@ -10,12 +10,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use vshp::exports::*;
 #[allow(unused_imports)] // Each target uses its own part.
-pub use vshp::fmi2::abi::{
+pub use fmi2_export::fmi2::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2CallbackLogger, fmi2CoSimulation,
     fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Integer, fmi2Status, fmi2StatusKind,
     fmi2String, fmi2ValueReference,
 };
-use vshp::fmi2::vardef::{Causality, Kind, VarDef};
+use fmi2_export::vardef::{Causality, Kind, VarDef};
 use vshp::model::variables::VARIABLES;
 use vshp::Model;
 
@@ -84,7 +84,7 @@ pub fn callbacks() -> fmi2CallbackFunctions {
 }
 
 pub fn guid() -> std::ffi::CString {
-    std::ffi::CString::new(<Model as vshp::fmi2::model::FmuModel>::GUID).unwrap()
+    std::ffi::CString::new(<Model as fmi2_export::model::FmuModel>::GUID).unwrap()
 }
 
 pub unsafe fn instantiate(logging_on: bool) -> fmi2Component {

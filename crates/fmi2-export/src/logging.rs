@@ -1,8 +1,8 @@
 //! The instance's log: the host's callback behind `LogSink`, filtered by
 //! the categories that fmi2SetDebugLogging enabled.
 
-use super::build_shared::LOG_CATEGORIES;
-use super::state_machine::Status;
+use crate::build_shared::LOG_CATEGORIES;
+use crate::state_machine::Status;
 
 /// Where log messages go: the host's logger callback (see `abi`).
 pub trait LogSink {

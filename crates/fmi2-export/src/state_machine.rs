@@ -4,8 +4,8 @@
 
 use std::fmt::{self, Display};
 
-use super::model::Phase;
-use super::vardef::{Causality, Initial, VarDef, Variability};
+use crate::model::Phase;
+use crate::vardef::{Causality, Initial, VarDef, Variability};
 
 /// The interface an instance was created for (fmi2Instantiate's fmuType).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,7 +1,9 @@
 //! The interface table of Generator.fmu (value reference = position).
-//! Included by build.rs too, so it depends only on `vardef`.
+//! A crate of its own so that build.rs can read it as a build-dependency
+//! (for modelDescription.xml) and the runtime as a dependency.
+#![forbid(unsafe_code)]
 
-use super::vardef::{Causality, Initial, Kind, VarDef, Variability};
+use fmi2_export::vardef::{Causality, Initial, Kind, VarDef, Variability};
 
 #[allow(clippy::too_many_arguments)] // one row of the table, named in order
 const fn real(

@@ -1,10 +1,13 @@
 //! The FMU's interface: the single table from which modelDescription.xml
-//! (written by build.rs) and the runtime's value references both come.
+//! (written by build.rs) and the runtime's value references both come. A
+//! crate of its own so that build.rs reads it as a build-dependency and
+//! the runtime as a dependency.
 //!
 //! Value reference = position in the table, so the enum `Var` *is* the list
 //! of value references. Names are the contract of docs/model.md §9.
+#![forbid(unsafe_code)]
 
-use super::vardef::{Causality, Initial, Kind, UnitDef, VarDef, Variability};
+use fmi2_export::vardef::{Causality, Initial, Kind, UnitDef, VarDef, Variability};
 
 /// Largest lumped-tanh order n; the FMU always declares 2*N_MAX+2 tanh states.
 pub const TANH_ORDER_MAX: usize = 8;

@@ -547,7 +547,7 @@ mod tests {
                 step.eval(theta, &mut x);
                 x[0] >= 1.0
             };
-            Some(crate::numerics::roots::boundary(crossed, 0.0, 1.0, 1e-14))
+            Some(crate::roots::boundary(crossed, 0.0, 1.0, 1e-14))
         }
         fn switch(&mut self, t: f64, _x: &mut [f64]) {
             self.switches.push(t);

@@ -3,7 +3,7 @@
 //! variability, NaN/Inf, declared min/max); the model only checks what is
 //! physically meaningful and computes.
 
-use super::vardef::VarDef;
+use crate::vardef::VarDef;
 
 /// Outcome of a communication step that did not fail outright.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,12 +35,12 @@ pub trait FmuModel: Clone + Send + Sized {
     const CAN_INTERPOLATE_INPUTS: bool = false;
     /// modelDescription's maxOutputDerivativeOrder (0 or 1 in this layer).
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 0;
+    /// The first eight bytes of the model's serialized FMU states.
+    const STATE_MAGIC: [u8; 8];
     /// Version of the serialized FMU state (the layer's frame and the
     /// model's bytes), raised whenever their form changes, so that an older
-    /// state is refused, not misread (2: the model bytes may carry more of
-    /// the model's state; 3: VSHP's parameters opening_qs and rk4_step, and
-    /// a wave history read by another interpolation).
-    const STATE_VERSION: u32 = 3;
+    /// state is refused, not misread.
+    const STATE_VERSION: u32;
 
     /// Every variable at its start value: fmi2Instantiate and fmi2Reset.
     fn new() -> Self;
@@ -124,7 +124,7 @@ pub trait FmuModel: Clone + Send + Sized {
         Ok(())
     }
     /// Model Exchange: after an accepted integrator step. `Ok(Some(reason))`
-    /// asks the host to terminate (the plant left its valid range).
+    /// asks the host to terminate (the model left its valid range).
     fn completed_integrator_step(&mut self) -> Result<Option<String>, String> {
         Ok(None)
     }

@@ -1,0 +1,288 @@
+//! Getting and setting values, with the layer's checks of each value
+//! reference (type, causality and variability in this state, NaN/Inf,
+//! declared range), and the directional derivatives, whose knowns and
+//! unknowns are checked the same way.
+
+use std::fmt::Display;
+
+use super::{Instance, Refused};
+use crate::model::{FmuModel, Phase};
+use crate::state_machine::{phase, settable, Func, Interface, Status};
+use crate::vardef::{Causality, Kind, VarDef};
+
+/// The FMI scalar types that have variables here, so that getters and setters
+/// exist once for both.
+pub trait Scalar: Copy + Display + Default {
+    const KIND: Kind;
+    fn as_f64(self) -> f64;
+    fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String>;
+    fn set<M: FmuModel>(model: &mut M, vr: u32, value: Self, phase: Phase) -> Result<(), String>;
+}
+
+impl Scalar for f64 {
+    const KIND: Kind = Kind::Real;
+    fn as_f64(self) -> f64 {
+        self
+    }
+    fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String> {
+        model.get_real(vr)
+    }
+    fn set<M: FmuModel>(model: &mut M, vr: u32, value: Self, phase: Phase) -> Result<(), String> {
+        model.set_real(vr, value, phase)
+    }
+}
+
+impl Scalar for i32 {
+    const KIND: Kind = Kind::Integer;
+    fn as_f64(self) -> f64 {
+        f64::from(self)
+    }
+    fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String> {
+        model.get_integer(vr)
+    }
+    fn set<M: FmuModel>(model: &mut M, vr: u32, value: Self, phase: Phase) -> Result<(), String> {
+        model.set_integer(vr, value, phase)
+    }
+}
+
+pub(super) fn range(v: &VarDef) -> String {
+    let bound = |x: Option<f64>, inf: &str| x.map_or(inf.to_string(), |x| x.to_string());
+    format!("[{}, {}]", bound(v.min, "-inf"), bound(v.max, "inf"))
+}
+
+pub(super) fn causality_name(v: &VarDef) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculated parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local variable",
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// The table row of `vr`, if it is a variable of type `kind`.
+    pub(super) fn lookup(
+        &mut self,
+        f: Func,
+        vr: u32,
+        kind: Kind,
+    ) -> Result<&'static VarDef, Refused> {
+        match M::VARIABLES.get(vr as usize).filter(|v| v.vr == vr) {
+            Some(v) if v.kind == kind => Ok(v),
+            Some(v) => Err(self.fail(
+                f,
+                format_args!(
+                    "value reference {vr} ({}) is of type {:?}, not {kind:?}",
+                    v.name, v.kind
+                ),
+            )),
+            None => Err(self.fail(
+                f,
+                format_args!("unknown value reference {vr} (no {kind:?} variable has it)"),
+            )),
+        }
+    }
+
+    pub(crate) fn get<T: Scalar>(&mut self, f: Func, vrs: &[u32], out: &mut [T]) -> Status {
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let v = match self.lookup(f, vr, T::KIND) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            match T::get(&mut self.sim.model, vr) {
+                Ok(x) => *slot = x,
+                Err(message) => return self.fail(f, format_args!("{}: {message}", v.name)),
+            }
+        }
+        Status::Ok
+    }
+
+    /// Getters of a type that has no variables: any value reference is unknown.
+    pub(crate) fn get_none(&mut self, f: Func, vrs: &[u32], kind: &str) -> Status {
+        match vrs.first() {
+            Some(&vr) => match M::VARIABLES.get(vr as usize).filter(|v| v.vr == vr) {
+                Some(v) => self.fail(
+                    f,
+                    format_args!(
+                        "value reference {vr} is {}, of type {:?} with valid range {} \
+                         (this FMU has no {kind} variables)",
+                        v.name,
+                        v.kind,
+                        range(v)
+                    ),
+                ),
+                None => self.fail(
+                    f,
+                    format_args!("unknown value reference {vr} (this FMU has no {kind} variables)"),
+                ),
+            },
+            None => Status::Ok,
+        }
+    }
+
+    /// The layer's checks of one value: type, causality/variability in this
+    /// state, NaN/Inf, declared range.
+    fn check<T: Scalar>(&mut self, f: Func, vr: u32, x: T) -> Result<(), Refused> {
+        if let Some(v) = M::VARIABLES
+            .get(vr as usize)
+            .filter(|v| v.vr == vr && v.kind != T::KIND)
+        {
+            return Err(self.fail(
+                f,
+                format_args!(
+                    "{} = {x} refused: {} is a {:?} variable (set it with fmi2Set{:?}), valid range {}",
+                    v.name,
+                    v.name,
+                    v.kind,
+                    v.kind,
+                    range(v)
+                ),
+            ));
+        }
+        let v = self.lookup(f, vr, T::KIND)?;
+        let state = self.sim.state;
+        if !settable(v, state) {
+            let variability = format!("{:?}", v.variability).to_lowercase();
+            let hint = if self.sim.interface == Interface::ModelExchange
+                && self.states.is_state[vr as usize]
+            {
+                "; it is a continuous state: set it with fmi2SetContinuousStates"
+            } else {
+                ""
+            };
+            return Err(self.fail(
+                f,
+                format_args!(
+                    "{} ({}, {variability}) cannot be set in state {state:?} (value {x} refused){hint}",
+                    v.name,
+                    causality_name(v)
+                ),
+            ));
+        }
+        let value = x.as_f64();
+        if !value.is_finite() {
+            return Err(self.fail(
+                f,
+                format_args!(
+                    "{} = {x} refused: not a finite number, valid range {}",
+                    v.name,
+                    range(v)
+                ),
+            ));
+        }
+        if v.min.is_some_and(|m| value < m) || v.max.is_some_and(|m| value > m) {
+            return Err(self.fail(
+                f,
+                format_args!("{} = {x} refused: outside its range {}", v.name, range(v)),
+            ));
+        }
+        Ok(())
+    }
+
+    /// All values are checked before any is applied; the model applies them
+    /// to a copy when there are several, so a refusal changes nothing.
+    pub(crate) fn set<T: Scalar>(&mut self, f: Func, vrs: &[u32], values: &[T]) -> Status {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Err(s) = self.check(f, vr, x) {
+                return s;
+            }
+        }
+        let phase = phase(self.sim.state);
+        self.apply_all(f, vrs.len(), |model: &mut M| {
+            vrs.iter().zip(values).try_for_each(|(&vr, &x)| {
+                T::set(model, vr, x, phase)
+                    .map_err(|e| format!("{} = {x} refused: {e}", M::VARIABLES[vr as usize].name))
+            })
+        })
+    }
+
+    /// Applies `n` checked values: to a copy of the model when there are
+    /// several, so that a refusal by the model changes nothing.
+    pub(super) fn apply_all(
+        &mut self,
+        f: Func,
+        n: usize,
+        apply: impl Fn(&mut M) -> Result<(), String>,
+    ) -> Status {
+        let result = if n == 1 {
+            apply(&mut self.sim.model)
+        } else {
+            let mut model = self.sim.model.clone();
+            apply(&mut model).map(|()| self.sim.model = model)
+        };
+        match result {
+            Ok(()) => Status::Ok,
+            Err(message) => self.fail(f, message),
+        }
+    }
+
+    /// fmi2GetDirectionalDerivative, Model Exchange and Co-Simulation: the
+    /// unknowns must be Real derivatives, outputs or continuous states, the
+    /// knowns Real continuous states or inputs, the seed finite.
+    pub(crate) fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        let f = Func::GetDirectionalDerivative;
+        if !M::DIRECTIONAL_DERIVATIVES {
+            return self.not_supported(f);
+        }
+        for &vr in unknowns {
+            let v = match self.lookup(f, vr, Kind::Real) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let ok = v.causality == Causality::Output
+                || v.derivative_of.is_some()
+                || self.states.is_state[vr as usize];
+            if !ok {
+                return self.fail(
+                    f,
+                    format_args!(
+                        "vUnknown_ref {vr} ({}) is a {}: unknowns must be state derivatives,                          outputs or continuous states",
+                        v.name,
+                        causality_name(v)
+                    ),
+                );
+            }
+        }
+        for (&vr, &dv) in knowns.iter().zip(seed) {
+            let v = match self.lookup(f, vr, Kind::Real) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if !(v.causality == Causality::Input || self.states.is_state[vr as usize]) {
+                return self.fail(
+                    f,
+                    format_args!(
+                        "vKnown_ref {vr} ({}) is a {}: knowns must be continuous states or inputs",
+                        v.name,
+                        if v.derivative_of.is_some() {
+                            "state derivative"
+                        } else {
+                            causality_name(v)
+                        }
+                    ),
+                );
+            }
+            if !dv.is_finite() {
+                return self.fail(
+                    f,
+                    format_args!("dvKnown for {} = {dv} refused: not a finite number", v.name),
+                );
+            }
+        }
+        match self
+            .sim
+            .model
+            .directional_derivative(unknowns, knowns, seed, out)
+        {
+            Ok(()) => Status::Ok,
+            Err(message) => self.fail(f, message),
+        }
+    }
+}

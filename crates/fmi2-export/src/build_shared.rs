@@ -1,5 +1,6 @@
-//! Items that both the runtime and the build scripts need (`fmu-pack`
-//! includes this file by path), so it must not depend on anything else.
+//! Items that both the runtime and the build scripts need (a build script's
+//! packaging reads them through its build-dependency on this crate): the
+//! log categories, the checksum of FMU states and the GUID.
 
 /// The log categories declared in modelDescription.xml, with their
 /// descriptions. Messages with status Warning or worse are always reported;

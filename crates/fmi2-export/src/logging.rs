@@ -4,7 +4,7 @@
 use crate::build_shared::LOG_CATEGORIES;
 use crate::state_machine::Status;
 
-/// Where log messages go: the host's logger callback (see `abi`).
+/// Where log messages go: the host's logger callback (see `fmi2::entry`).
 pub trait LogSink {
     fn log(&self, status: Status, category: &str, message: &str);
 }

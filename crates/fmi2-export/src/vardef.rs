@@ -1,8 +1,8 @@
 //! Plain data describing one FMI 2.0 scalar variable.
 //!
-//! Shared by the runtime and by the build scripts' `fmu-pack` crate (which
-//! includes this file by path to write modelDescription.xml), so it must not
-//! depend on anything else.
+//! Shared by the runtime and by build scripts, which write
+//! modelDescription.xml from the same table (a build-dependency on this
+//! crate).
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -56,6 +56,25 @@ pub struct VarDef {
 }
 
 impl VarDef {
+    /// A continuous local Real with nothing else set: the base of rows
+    /// written as `VarDef { causality: ..., ..VarDef::REAL }`, so that a
+    /// table states only what differs.
+    pub const REAL: VarDef = VarDef {
+        name: "",
+        vr: 0,
+        kind: Kind::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        initial: None,
+        start: None,
+        min: None,
+        max: None,
+        unit: None,
+        display_unit: None,
+        description: "",
+        derivative_of: None,
+    };
+
     /// The row with its name and value reference, for tables written as
     /// `name => kind(...)` (the name comes last, from a macro).
     pub const fn named(self, name: &'static str, vr: u32) -> VarDef {

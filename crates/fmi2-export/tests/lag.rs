@@ -9,68 +9,40 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 
 use fmi2_export::codec::{Reader, Writer};
-use fmi2_export::fmi2::*;
+use fmi2_export::fmi2::{
+    fmi2Byte, fmi2CallbackFunctions, fmi2CallbackLogger, fmi2CoSimulation, fmi2Component,
+    fmi2FMUstate, fmi2ModelExchange, fmi2Status, fmi2Type,
+};
 use fmi2_export::model::{FmuModel, Phase, StepStatus};
-use fmi2_export::vardef::{Causality, Initial, Kind, VarDef, Variability};
+use fmi2_export::vardef::{Causality, Initial, VarDef, Variability};
 
 const T: u32 = 0;
 const U: u32 = 1;
 const Y: u32 = 2;
 
-const fn real(
-    name: &'static str,
-    vr: u32,
-    causality: Causality,
-    variability: Variability,
-    initial: Option<Initial>,
-    start: Option<f64>,
-) -> VarDef {
-    VarDef {
-        name,
-        vr,
-        kind: Kind::Real,
-        causality,
-        variability,
-        initial,
-        start,
-        min: None,
-        max: None,
-        unit: None,
-        display_unit: None,
-        description: "",
-        derivative_of: None,
-    }
-}
-
 const VARIABLES: &[VarDef] = &[
     VarDef {
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(1.0),
         min: Some(1e-3),
         max: Some(1e3),
-        ..real(
-            "T",
-            T,
-            Causality::Parameter,
-            Variability::Fixed,
-            Some(Initial::Exact),
-            Some(1.0),
-        )
-    },
-    real(
-        "u",
-        U,
-        Causality::Input,
-        Variability::Continuous,
-        None,
-        Some(0.0),
-    ),
-    real(
-        "y",
-        Y,
-        Causality::Output,
-        Variability::Continuous,
-        Some(Initial::Calculated),
-        None,
-    ),
+        ..VarDef::REAL
+    }
+    .named("T", T),
+    VarDef {
+        causality: Causality::Input,
+        start: Some(0.0),
+        ..VarDef::REAL
+    }
+    .named("u", U),
+    VarDef {
+        causality: Causality::Output,
+        initial: Some(Initial::Calculated),
+        ..VarDef::REAL
+    }
+    .named("y", Y),
 ];
 
 #[derive(Clone)]

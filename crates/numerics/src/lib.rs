@@ -1,7 +1,9 @@
 //! Generic numerics, independent of the plant: explicit Runge-Kutta
 //! integrators with dense output, a delay line for retarded values,
 //! bracketing root finders and a maximiser, and the linear stability of a
-//! fixed step.
+//! fixed step. A crate of its own so that both FMUs' models (and the
+//! benchmarks) use it without the hydropower plant or the FMI layer.
+#![forbid(unsafe_code)]
 
 pub mod delay;
 pub mod dopri5;

@@ -57,21 +57,7 @@ const fn unit(
     }
 }
 
-const BLANK: VarDef = VarDef {
-    name: "",
-    vr: 0,
-    kind: Kind::Real,
-    causality: Causality::Local,
-    variability: Variability::Continuous,
-    initial: None,
-    start: None,
-    min: None,
-    max: None,
-    unit: None,
-    display_unit: None,
-    description: "",
-    derivative_of: None,
-};
+const BLANK: VarDef = VarDef::REAL;
 
 const fn parameter(
     variability: Variability,

@@ -3,7 +3,7 @@
 //! (for modelDescription.xml) and the runtime as a dependency.
 #![forbid(unsafe_code)]
 
-use fmi2_export::vardef::{Causality, Initial, Kind, VarDef, Variability};
+use fmi2_export::vardef::{Causality, Initial, VarDef, Variability};
 
 #[allow(clippy::too_many_arguments)] // one row of the table, named in order
 const fn real(
@@ -24,7 +24,6 @@ const fn real(
     VarDef {
         name,
         vr,
-        kind: Kind::Real,
         causality,
         variability,
         initial,
@@ -32,9 +31,8 @@ const fn real(
         min: range.0,
         max: range.1,
         unit: Some(unit),
-        display_unit: None,
         description,
-        derivative_of: None,
+        ..VarDef::REAL
     }
 }
 

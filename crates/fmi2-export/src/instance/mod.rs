@@ -22,7 +22,7 @@ mod values;
 use std::fmt::Display;
 
 pub(crate) use model_exchange::EventInfo;
-pub use values::Scalar;
+pub(crate) use values::Scalar;
 
 use crate::fmu_state::Sim;
 use crate::logging::{LogSink, Logging};
@@ -32,11 +32,11 @@ use crate::vardef::VarDef;
 
 /// The continuous states of Model Exchange: the states of the table's
 /// derivative variables, in table order.
-pub(super) struct States {
+struct States {
     /// Value references of the states, in state-vector order.
-    pub(super) vrs: Vec<u32>,
+    vrs: Vec<u32>,
     /// By value reference: is the variable a continuous state?
-    pub(super) is_state: Vec<bool>,
+    is_state: Vec<bool>,
 }
 
 impl States {
@@ -59,14 +59,14 @@ impl States {
 }
 
 pub(crate) struct Instance<M> {
-    pub(super) logging: Logging,
-    pub(super) debug_at_instantiation: bool,
-    pub(super) sim: Sim<M>,
-    pub(super) states: States,
+    logging: Logging,
+    debug_at_instantiation: bool,
+    sim: Sim<M>,
+    states: States,
     /// Model Exchange: the continuous states when Event Mode was entered (or
     /// at the last fmi2NewDiscreteStates), for valuesOfContinuousStatesChanged;
     /// `None` if they could not be read.
-    pub(super) states_at_event: Option<Vec<f64>>,
+    states_at_event: Option<Vec<f64>>,
 }
 
 /// A refusal: the status to return, after it has been logged.
@@ -137,7 +137,7 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    pub(super) fn log_event(&self, message: &str) {
+    fn log_event(&self, message: &str) {
         self.logging.log(Status::Ok, message);
     }
 

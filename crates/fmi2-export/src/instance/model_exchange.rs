@@ -79,7 +79,7 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// No step events. When the model asks to stop (the plant left its
+    /// No step events. When the model asks to stop (it left its
     /// valid range), `terminate` is set and the reason logged as a warning.
     pub(crate) fn completed_integrator_step(&mut self, terminate: &mut bool) -> Status {
         let f = Func::CompletedIntegratorStep;

@@ -12,14 +12,23 @@
 //! (the trait), `instance` (the checks, in safe Rust), `fmu_state` (what an
 //! FMU state holds and its serialized frame) and `fmi2` (the C types and
 //! entry points, the only `unsafe` code).
-#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
+#[forbid(unsafe_code)]
 pub mod build_shared;
+#[forbid(unsafe_code)]
 pub mod codec;
+#[allow(unsafe_code)]
 pub mod fmi2;
+#[forbid(unsafe_code)]
 mod fmu_state;
+#[forbid(unsafe_code)]
 mod instance;
+#[forbid(unsafe_code)]
 mod logging;
+#[forbid(unsafe_code)]
 pub mod model;
+#[forbid(unsafe_code)]
 pub mod state_machine;
+#[forbid(unsafe_code)]
 pub mod vardef;

@@ -1,5 +1,6 @@
 //! `fmu-merge OUT.fmu IN.fmu...`: one multi-platform FMU from one-platform
 //! FMUs of the same model (`make dist`).
+#![forbid(unsafe_code)]
 
 use std::path::Path;
 use std::process::ExitCode;

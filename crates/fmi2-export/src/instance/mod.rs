@@ -105,7 +105,8 @@ impl<M: FmuModel> Instance<M> {
         Status::Fatal
     }
 
-    /// The state-machine check that starts every function.
+    /// The state-machine check, run once per call where it enters
+    /// (`fmi2::entry::with`), before any of the methods below.
     pub(crate) fn enter(&mut self, f: Func) -> Result<(), Refused> {
         let (i, state) = (self.sim.interface, self.sim.state);
         if allowed(f, i, state) {

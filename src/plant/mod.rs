@@ -1,4 +1,3 @@
-#![forbid(unsafe_code)]
 //! The hydropower plant of docs/model.md: waterway, penstock, turbine, governor and
 //! shaft, as plain Rust that knows nothing of FMI. Symbols are those of
 //! docs/model.md (hence the non-snake-case names); everything is per unit.

@@ -3,12 +3,16 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMU := target/fmu/VSHP.fmu
 
-.PHONY: run test venv fmu model-description setup dist test-platforms
+.PHONY: run test venv fmu model-description setup dist test-platforms wheel
 
-# The venv is rebuilt when the pinned requirements change.
-$(VENV)/.installed: requirements-test.txt
+# The venv is rebuilt when the pinned requirements or the package's metadata change.
+# The package goes in editable (tests and commands run the checkout's code) and
+# without its dependencies: the pinned set above is what the tests run with, the
+# wheel's test (tests/platforms/test_wheel.py) resolves pyproject.toml's own.
+$(VENV)/.installed: requirements-test.txt pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-test.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $@
 
 # ANDES (the grid study's power system) generates its models' code on first use
@@ -25,7 +29,7 @@ fmu:
 	cargo build --release
 
 run: venv fmu
-	$(PY) scripts/run_scenario.py --fmu $(FMU) --out results
+	$(PY) -m vshp run S1 --fmu $(FMU) --out results
 
 # System packages and rustup targets (scripts/setup.sh: installs what is
 # missing when run as root on Debian, else names it and stops).
@@ -46,8 +50,20 @@ test: venv setup
 dist: venv setup
 	scripts/dist.sh
 
-# Each dist binary run by the C host natively, under Wine and under qemu.
-test-platforms: dist
+# The Python package as a wheel carrying both dist FMUs (python/vshp/fmus/, git-ignored,
+# holds them only while the wheel is built): dist/vshp-<version>-py3-none-any.whl.
+VERSION := $(shell sed -n 's/^__version__ = "\(.*\)"/\1/p' python/vshp/__init__.py)
+wheel: venv dist
+	rm -rf build python/vshp/fmus dist/vshp-*.whl
+	mkdir -p python/vshp/fmus
+	cp target/dist/VSHP.fmu target/dist/Generator.fmu python/vshp/fmus/
+	$(PY) -m pip wheel --quiet --disable-pip-version-check --no-deps -w dist .
+	rm -rf build python/vshp/fmus
+	@echo "wheel: dist/vshp-$(VERSION)-py3-none-any.whl"
+
+# Each dist binary run by the C host natively, under Wine and under qemu; the wheel
+# installed in a fresh venv and run from outside the checkout.
+test-platforms: wheel
 	$(PY) -m pytest tests/platforms -q
 
 # Refresh the committed copy of the generated modelDescription.xml.
@@ -63,7 +79,7 @@ model-description: fmu
 bench: venv fmu
 	cargo bench --bench plant
 	VSHP_BASELINE_FMU=$(BASELINE) cargo bench --bench fmu_host
-	$(PY) scripts/bench_report.py --fmu $(FMU) $(if $(BASELINE),--baseline $(BASELINE)) --out target/bench/report.md
+	$(PY) -m vshp bench --fmu $(FMU) $(if $(BASELINE),--baseline $(BASELINE)) --out target/bench/report.md
 
 # Robustness (docs/robustness.md), part of `make test`: bounded
 # libFuzzer runs (FUZZ_SECONDS per target, default 60), a 6 h soak alone in
@@ -88,7 +104,7 @@ valgrind: venv fmu
 # docs/figures/, CSV/JSON in results/paper/, report docs/paper-reproduction.md.
 .PHONY: paper
 paper: venv fmu
-	PYTHONPATH=analysis $(PY) -m vshp_analysis --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
+	$(PY) -m vshp paper --fmu $(FMU) paper --out results/paper --figures docs/figures --doc docs/paper-reproduction.md
 
 # Grid study, both systems. IEEE 14-bus (docs/grid-study.md): the variable speed unit
 # (Generator.fmu as the converter + VSHP.fmu), the conventional unit (GENROU + HYGOV)
@@ -103,20 +119,20 @@ paper: venv fmu
 grid: grid-ieee14 grid-nordic44
 
 grid-ieee14: venv fmu
-	PYTHONPATH=analysis $(PY) -m vshp_grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
+	$(PY) -m vshp grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
 
 grid-nordic44: venv fmu
-	PYTHONPATH=analysis $(PY) -m vshp_grid study50 --out results/grid --figures docs/figures/grid/nordic44 --doc docs/grid-study-50hz.md
+	$(PY) -m vshp grid study50 --out results/grid --figures docs/figures/grid/nordic44 --doc docs/grid-study-50hz.md
 
 # The representative subset CI runs (every unit and event once, shortened; the same
 # checks and report), into target/grid-subset/ so the committed study is untouched.
 grid-subset: venv fmu
-	PYTHONPATH=analysis $(PY) -m vshp_grid study --subset --out target/grid-subset/results --figures target/grid-subset/figures --doc target/grid-subset/grid-study.md
-	PYTHONPATH=analysis $(PY) -m vshp_grid study50 --subset --out target/grid-subset/results --figures target/grid-subset/figures/nordic44 --doc target/grid-subset/grid-study-50hz.md
+	$(PY) -m vshp grid study --subset --out target/grid-subset/results --figures target/grid-subset/figures --doc target/grid-subset/grid-study.md
+	$(PY) -m vshp grid study50 --subset --out target/grid-subset/results --figures target/grid-subset/figures/nordic44 --doc target/grid-subset/grid-study-50hz.md
 
 # The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
 # whose pytest run covers the same FMU functions): the best-efficiency figure
 # and table over heads and powers, and the converter's frequency event.
 .PHONY: grid-unit-figures
 grid-unit-figures: venv fmu
-	$(PY) scripts/grid_unit_figures.py --fmu $(FMU) --figures docs/figures --out results/grid_unit
+	$(PY) -m vshp grid-unit-figures --fmu $(FMU) --figures docs/figures --out results/grid_unit

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # valgrind memcheck over an FMPy run of the release FMU (target/fmu/VSHP.fmu):
-# scripts/valgrind_fmpy.py under `valgrind --tool=memcheck --leak-check=full`,
+# python/vshp/tools/valgrind_fmpy.py under `valgrind --tool=memcheck --leak-check=full`,
 # with PYTHONMALLOC=malloc so that CPython's allocator does not hide the heap.
 # CPython and numpy have their own valgrind noise, so only errors (and
 # definite or indirect leaks) with a frame in VSHP.so count; the script fails
@@ -17,7 +17,7 @@ start=$(date +%s)
 PYTHONMALLOC=malloc valgrind --tool=memcheck --leak-check=full \
     --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect \
     --num-callers=40 --xml=yes --xml-file="$XML" \
-    "$PY" scripts/valgrind_fmpy.py "$FMU"
+    "$PY" -m vshp.tools.valgrind_fmpy "$FMU"
 echo "valgrind run: $(( $(date +%s) - start )) s"
 "$PY" - "$XML" <<'PYEOF'
 import sys

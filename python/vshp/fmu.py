@@ -1,4 +1,6 @@
-"""Driving the packaged VSHP FMU through FMPy's low-level API.
+"""Driving the packaged FMUs through FMPy's low-level API: the logged
+FMU2Slave/FMU2Model the tests, the paper's analyses and the grid study share,
+Co-Simulation runs, the equilibrium at ExitInitializationMode.
 
 Names are the FMU's interface contract (docs/model.md §9); the state
 layout is that of src/plant/system.rs (docs/model.md §7.1).
@@ -8,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import math
-import pathlib
 from ctypes import byref
 from dataclasses import dataclass, field
 
@@ -18,8 +19,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-DEFAULT_FMU = ROOT / "target" / "fmu" / "VSHP.fmu"
+from . import fmu_path as locate_fmu
 
 TURBINES = {"euler": 1, "ieee": 2, "hygov": 3, "linearised": 4}
 TURBINE_LABEL = {"euler": "Euler", "ieee": "IEEE", "hygov": "Hygov", "linearised": "Linearised"}
@@ -97,51 +97,87 @@ def state_layout(params: dict) -> list[tuple[int, str, bool]]:
     return rows
 
 
+def unpacked(fmu_path=None):
+    """(model description, unzip directory), once per FMU file per process;
+    None is VSHP.fmu where `vshp.fmu_path` finds it."""
+    return _unpacked(str(fmu_path if fmu_path is not None else locate_fmu("VSHP")))
+
+
 @functools.lru_cache(maxsize=None)
-def unpacked(fmu_path: str):
-    """(model description, unzip directory), once per FMU file per process."""
+def _unpacked(fmu_path: str):
     return read_model_description(fmu_path), extract(fmu_path)
 
 
 def has_model_exchange(fmu_path) -> bool:
-    md, _ = unpacked(str(fmu_path))
+    md, _ = unpacked(fmu_path)
     return md.modelExchange is not None
 
 
 class _Logged:
-    """Mixin keeping the FMU's log messages (FMPy's C proxy formats them)."""
+    """Keeps an FMU's log messages as (status, category, message); mixed into
+    FMU2Slave and FMU2Model (FMPy loads the C functions only for classes
+    whose name starts with FMU2, so the mixin goes first)."""
 
-    def _init_log(self):
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
         self.messages: list[tuple[int, str, str]] = []
 
         def log(_env, _name, status, category, message):
             self.messages.append((status, category.decode(), message.decode()))
 
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(log)
-        addLoggerProxy(byref(self._callbacks))
+        self.log_callbacks = fmi2CallbackFunctions()
+        self.log_callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        # FMPy's C proxy formats the variadic message ("%s", text).
+        addLoggerProxy(byref(self.log_callbacks))
+
+    def instantiate(self, loggingOn=True):
+        super().instantiate(callbacks=self.log_callbacks, loggingOn=loggingOn)
 
     def log_text(self) -> str:
         return " | ".join(m for _, _, m in self.messages)
 
-
-# FMPy loads the C functions only for classes whose name starts with FMU2.
-class FMU2SlaveLogged(FMU2Slave, _Logged):
-    def __init__(self, **kwargs):
-        super().__init__(**kwargs)
-        self._init_log()
-
-    def instantiate(self, loggingOn=True):
-        super().instantiate(callbacks=self._callbacks, loggingOn=loggingOn)
+    def last_message(self) -> str:
+        assert self.messages, "the FMU logged nothing"
+        return self.messages[-1][2]
 
 
-class FMU2ModelLogged(FMU2Model, _Logged):
-    def __init__(self, **kwargs):
-        super().__init__(**kwargs)
-        self._init_log()
+class FMU2SlaveLogged(_Logged, FMU2Slave):
+    """FMU2Slave keeping its log messages."""
 
-    def instantiate(self, loggingOn=True):
-        super().instantiate(callbacks=self._callbacks, loggingOn=loggingOn)
+    def start(self, stop_time=None, inputs=None):
+        """Set up and initialise; `inputs` maps value references to values."""
+        self.setupExperiment(startTime=0.0, stopTime=stop_time)
+        self.enterInitializationMode()
+        if inputs:
+            self.setReal(list(inputs), list(inputs.values()))
+        self.exitInitializationMode()
+
+    def run(self, t, duration, outputs, dt=0.01):
+        """Steps of `dt` from `t` for `duration`; returns (time, rows of outputs)."""
+        rows = []
+        for _ in range(round(duration / dt)):
+            self.doStep(t, dt)
+            t += dt
+            rows.append(self.getReal(outputs))
+        return t, rows
+
+
+class FMU2ModelLogged(_Logged, FMU2Model):
+    """FMU2Model (Model Exchange) keeping its log messages."""
+
+    def start(self, values=None, integers=None):
+        """Set up, initialise with Real `values` and Integer `integers` (value
+        reference -> value), run the event iteration and enter Continuous-Time Mode."""
+        self.setupExperiment(startTime=0.0)
+        self.enterInitializationMode()
+        if values:
+            self.setReal(list(values), list(values.values()))
+        if integers:
+            self.setInteger(list(integers), list(integers.values()))
+        self.exitInitializationMode()
+        while self.newDiscreteStates()[0]:
+            pass
+        self.enterContinuousTimeMode()
 
 
 class InitialisationError(RuntimeError):
@@ -192,9 +228,9 @@ class Session:
 class CoSimulation(Session):
     """One CS instance started in equilibrium at `inputs` (P_g, omega_ref)."""
 
-    def __init__(self, fmu_path=DEFAULT_FMU, params=None, inputs=None, tolerance=1e-6,
+    def __init__(self, fmu_path=None, params=None, inputs=None, tolerance=1e-6,
                  name="analysis"):
-        md, unzipdir = unpacked(str(fmu_path))
+        md, unzipdir = unpacked(fmu_path)
         self.vars = {v.name: v for v in md.modelVariables}
         self.fmu = FMU2SlaveLogged(guid=md.guid, unzipDirectory=unzipdir,
                                    modelIdentifier=md.coSimulation.modelIdentifier,

@@ -8,7 +8,6 @@ at one of the two, never at a shared mistake.
 
 import functools
 import math
-import pathlib
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -16,8 +15,10 @@ from fmpy.fmi2 import FMU2Slave
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU_PATH = ROOT / "target" / "fmu" / "VSHP.fmu"
+from . import fmu_path
+
+# Where vshp.fmu_path finds VSHP.fmu (the tests' default).
+FMU_PATH = fmu_path("VSHP", check=False)
 
 TURBINES = {"euler": 1, "ieee": 2, "hygov": 3, "linearised": 4}
 PENSTOCKS = {"rigid": 1, "travelling_wave": 2, "lumped_tanh": 3}

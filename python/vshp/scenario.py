@@ -1,5 +1,4 @@
-#!/usr/bin/env python3
-"""Scenario S1 of docs/model.md §11 through the packaged FMU with FMPy:
+"""`vshp run S1`: scenario S1 of docs/model.md §11 through the packaged FMU with FMPy:
 Euler turbine, travelling-wave penstock, P_g 0.5 -> 0.9 at t = 5 s,
 omega_ref = 1, 300 s, 10 ms communication step. Writes S1.csv and S1.png."""
 
@@ -13,6 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 from fmpy.util import write_csv  # noqa: E402
+
+from . import fmu_path  # noqa: E402
 
 OUTPUTS = ["omega", "P_m", "g", "h", "q"]
 LABELS = {"omega": "speed (pu)", "P_m": "mechanical power (pu)", "g": "guide vane opening",
@@ -46,14 +47,19 @@ def plot(result, path):
     fig.savefig(path, dpi=100)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--fmu", default="target/fmu/VSHP.fmu")
+SCENARIOS = {"S1": s1}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="vshp run", description=__doc__)
+    parser.add_argument("scenario", nargs="?", default="S1", choices=list(SCENARIOS))
+    parser.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"VSHP\")")
     parser.add_argument("--out", default="results")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
+    fmu = args.fmu or str(fmu_path("VSHP"))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    result = s1(args.fmu)
+    result = SCENARIOS[args.scenario](fmu)
     write_csv(str(out / "S1.csv"), result)
     plot(result, out / "S1.png")
     final = {n: float(result[n][-1]) for n in OUTPUTS}

@@ -2,15 +2,12 @@
 checked by hand, and accepted by the FMU (whose Z_0 = T_w/T_e follows)."""
 
 import math
-import pathlib
-import sys
 
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "analysis"))
-from vshp_analysis.dimensions import Pipe, start_values  # noqa: E402
+from vshp.paper.dimensions import Pipe, start_values
 
 PENSTOCK = Pipe(L=600.0, A=12.0, D=3.9, f_D=0.012, a=1200.0)
 TUNNEL = Pipe(L=3000.0, A=30.0, D=6.2, f_D=0.02)

@@ -1,22 +1,19 @@
-"""The paper-reproduction pipeline of analysis/vshp_analysis against the
+"""The paper-reproduction pipeline of python/vshp/paper against the
 packaged FMU (Co-Simulation now; the Model Exchange checks run once the FMU
 offers ME, and are skipped until then)."""
 
 import math
-import pathlib
-import sys
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "analysis"))
 
-from vshp_analysis import fmu as F  # noqa: E402
-from vshp_analysis import report as R  # noqa: E402
-from vshp_analysis import scenarios as S  # noqa: E402
-from vshp_analysis import sweeps as SW  # noqa: E402
-from vshp_analysis.linear import modal_analysis  # noqa: E402
-from vshp_analysis.linearise import (  # noqa: E402
+from vshp import fmu as F
+from vshp.paper import report as R
+from vshp.paper import scenarios as S
+from vshp.paper import sweeps as SW
+from vshp.paper.linear import modal_analysis
+from vshp.paper.linearise import (
     LinearModel,
     ModelExchangeUnavailable,
     finite_difference_linearise,

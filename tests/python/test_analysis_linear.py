@@ -1,17 +1,14 @@
-"""The linear-analysis core of analysis/vshp_analysis on matrices with known
+"""The linear-analysis core of python/vshp/paper on matrices with known
 answers (pure numpy, no FMU)."""
 
 import json
 import math
-import pathlib
-import sys
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "analysis"))
 
-from vshp_analysis import linear as L  # noqa: E402
+from vshp.paper import linear as L
 
 
 def msd(m=2.0, c=0.8, k=50.0):

@@ -11,8 +11,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from scipy.optimize import brentq, fsolve
 
-from conftest import FMU2ModelLogged, FMU2SlaveLogged
-from physics_ref import DEFAULTS, FMU_PATH, OUTPUTS, PENSTOCKS, TURBINES, Plant, eta_R
+from vshp.fmu import FMU2ModelLogged, FMU2SlaveLogged
+from vshp.reference import DEFAULTS, FMU_PATH, OUTPUTS, PENSTOCKS, TURBINES, Plant, eta_R
 
 P = DEFAULTS
 r, m = P["Q_Rt"] / P["Q_R"], P["H_R"] / P["H_Rt"]

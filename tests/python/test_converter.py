@@ -5,7 +5,6 @@ capability bound and its boost, the fast frequency reserve, refusals; and
 the speed guard's floor with VSHP.fmu turning the shaft."""
 
 import math
-import sys
 
 import numpy as np
 import pytest
@@ -13,10 +12,9 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT, FMU2SlaveLogged
+from vshp.fmu import FMU2SlaveLogged
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import coupling_common as cc  # noqa: E402
+from vshp.coupling import common as cc
 
 DT = 0.02
 ERROR = 3
@@ -390,7 +388,7 @@ def test_state_restore_in_the_hold_continues_bit_for_bit_across_its_end(converte
 
 # The speed guard's floor (docs/model.md §13, "Speed guard"): the converter on
 # VSHP.fmu's internal shaft (T_a = 20 s), Jacobi-coupled every 20 ms as in
-# coupling_common.fmu_pair, through a grid frequency step of -0.5 Hz of 60 at
+# vshp.coupling.common.fmu_pair, through a grid frequency step of -0.5 Hz of 60 at
 # 1 s: the droop (K_f = 100) asks 0.9 + 0.83 and P_max = 1.1 passes, more than
 # the turbine gives, so the shaft slows into the guard (0.9 / 0.8).
 

@@ -1,15 +1,12 @@
 """fmi2GetRealOutputDerivatives and fmi2SetRealInputDerivatives through
 FMPy's low-level API (docs/coupling.md)."""
 
-import sys
 
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import coupling_common as cc  # noqa: E402
+from vshp.coupling import common as cc
 
 OUTPUTS = ["omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
            "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h", "eta_total",

@@ -1,14 +1,11 @@
 """External shaft (shaft_model = 2) coupled with an inertia in Python
 reproduces the internal-shaft run of S1 (docs/coupling.md)."""
 
-import sys
 
 import pytest
 
-from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import coupling_common as cc  # noqa: E402
+from vshp.coupling import common as cc
 
 T_END = 300.0  # all of S1
 

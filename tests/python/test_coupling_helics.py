@@ -1,8 +1,8 @@
 """VSHP.fmu as a HELICS federate (docs/coupling.md, HELICS).
 
 A broker and the federates run as separate processes on 127.0.0.1
-(scripts/helics_run.py). The federation's coupling is Jacobi, as the single-process
-coupling scripts/coupling_common.py `fmu_pair` (each FMU holds the other's output at
+(vshp.coupling.helics_run). The federation's coupling is Jacobi, as the single-process
+coupling vshp.coupling.common `fmu_pair` (each FMU holds the other's output at
 the step's start), so its trajectory must be that one: the same FMU calls with the
 same inputs, and HELICS carries the doubles unchanged. Stated tolerance 1e-12 pu
 (measured: 0, bit for bit). Every process started is stopped by its pid; ps checks
@@ -17,9 +17,8 @@ import pytest
 
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import coupling_common as cc  # noqa: E402
-import helics_run  # noqa: E402
+from vshp.coupling import common as cc
+from vshp.coupling import helics_run
 
 TOL = 1e-12
 # Generous on a loaded 2-core machine; a run takes about 5-10 s.
@@ -120,7 +119,7 @@ def test_docs_by_hand_commands(fmu_path, tmp_path):
     import shlex
     import time
 
-    import helics_common as hc
+    from vshp.coupling import helics_common as hc
 
     doc = (ROOT / "docs" / "coupling.md").read_text()
     block = doc[doc.index("**By hand:"):].split("```sh\n", 1)[1].split("```", 1)[0]
@@ -136,8 +135,8 @@ def test_docs_by_hand_commands(fmu_path, tmp_path):
     cmds = []
     for ln in lines[1:-1]:
         argv = shlex.split(ln.rstrip("& ").replace("--t-end 60", "--t-end 10"))
-        argv = [broker if a == "$B" else sys.executable if a == ".venv/bin/python"
-                else str(ROOT / a) if a.startswith("scripts/") else a for a in argv]
+        argv = [broker if a == "$B" else sys.executable if a == ".venv/bin/python" else a
+                for a in argv]
         for old, new in swap.items():
             argv = [a.replace(old, new) for a in argv]
         cmds.append(argv)

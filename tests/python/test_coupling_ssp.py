@@ -11,9 +11,8 @@ from fmpy.validation import validate_fmu
 
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import coupling_common as cc  # noqa: E402
-import coupling_ssp  # noqa: E402
+from vshp.coupling import common as cc
+from vshp.coupling import ssp as coupling_ssp
 
 GENERATOR = ROOT / "target" / "fmu" / "Generator.fmu"
 T_END, DT = 40.0, 0.01
@@ -93,7 +92,7 @@ def test_docs_cli_examples():
         out = subprocess.run([str(fmpy), "validate", str(ROOT / "target" / "fmu" / fmu)],
                              capture_output=True, text=True, timeout=60)
         assert out.returncode == 0 and "No problems found" in out.stdout, out.stdout + out.stderr
-    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "coupling_ssp.py"), "--stop-time", "10"],
+    out = subprocess.run([sys.executable, "-m", "vshp", "ssp", "--stop-time", "10"],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "omega" in out.stdout

@@ -12,7 +12,8 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2ModelExchange
 
-from conftest import ROOT, FMU2SlaveLogged
+from conftest import ROOT
+from vshp.fmu import FMU2SlaveLogged
 
 ERROR, WARNING = 3, 1
 RIGID, TRAVELLING_WAVE, LUMPED_TANH = 1, 2, 3

@@ -1,23 +1,20 @@
-"""The 50 Hz hydro-dominated system (analysis/vshp_grid/nordic44.py,
+"""The 50 Hz hydro-dominated system (python/vshp/grid/nordic44.py,
 docs/grid-study-50hz.md) and the frequency-reserve tests run in it: the system's
 start is a steady state, the coupling changes nothing ANDES alone would not do and
 does not depend on its step, the conventional unit's start and droop follow the
 mapping's closed form, and each capacity search brackets its capacity (a pass at
 it, a fail 5 % above, both run again here)."""
 
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "analysis"))
-from vshp_grid import baseline, checks, master, reserves  # noqa: E402
-from vshp_grid.grid import Converter, Grid, Machine  # noqa: E402
-from vshp_grid.master import Spec  # noqa: E402
-from vshp_grid.nordic44 import TRIP_BUS, Nordic44  # noqa: E402
-from vshp_grid.unit import missing_fmus  # noqa: E402
+from vshp.grid import baseline, checks, master, reserves
+from vshp.grid.grid import Converter, Grid, Machine
+from vshp.grid.master import Spec
+from vshp.grid.nordic44 import TRIP_BUS, Nordic44
+from vshp.grid.unit import missing_fmus
 
 N44 = "nordic44"
 

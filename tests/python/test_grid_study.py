@@ -1,4 +1,4 @@
-"""The grid study's master (analysis/vshp_grid, docs/grid-study.md): ANDES's IEEE
+"""The grid study's master (python/vshp/grid, docs/grid-study.md): ANDES's IEEE
 14-bus system with the variable speed unit (converter FMU + VSHP.fmu), the
 conventional unit B0 (GENROU + HYGOV) or the plant at fixed speed B1 (VSHP.fmu under
 a GENROU) at bus 8.
@@ -10,18 +10,15 @@ known inertia through the effective-inertia search, and the HELICS federation of
 the same calls. The runs are shortened to where the quantity tested has happened.
 """
 
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "analysis"))
-from vshp_grid import (baseline, batch, capability, checks, conclusions,  # noqa: E402
+from vshp.grid import (baseline, batch, capability, checks, conclusions,
                        federation, inertia, master)
-from vshp_grid.master import Spec  # noqa: E402
-from vshp_grid.unit import Unit, UnitConfig, missing_fmus  # noqa: E402
+from vshp.grid.master import Spec
+from vshp.grid.unit import Unit, UnitConfig, missing_fmus
 
 MODELS = list(master.TURBINE_MODELS)
 

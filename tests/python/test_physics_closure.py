@@ -17,7 +17,7 @@ from fmpy.fmi2 import fmi2Error
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
-from physics_ref import DEFAULTS, PENSTOCKS, RK4, TURBINES, Plant, eta_R, simulate
+from vshp.reference import DEFAULTS, PENSTOCKS, RK4, TURBINES, Plant, eta_R, simulate
 
 NAMES = ["omega", "P_m", "g", "h"]
 DT, T_STEP = 0.01, 5.0

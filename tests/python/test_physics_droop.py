@@ -1,6 +1,6 @@
 """Permanent droop R_p (docs/model.md §6) and the available power P_avail
 (§7.2), through FMPy, against steady states solved here by scipy on the
-steady equations of §3-§4 (physics_ref.steady_power), not read from the FMU."""
+steady equations of §3-§4 (vshp.reference.steady_power), not read from the FMU."""
 
 import math
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-from physics_ref import (DEFAULTS, TURBINES, Plant, largest_steady_power, opening_for,
+from vshp.reference import (DEFAULTS, TURBINES, Plant, largest_steady_power, opening_for,
                          steady_power)
 
 R_P = 0.05

@@ -1,10 +1,10 @@
 """Energy bookkeeping of Euler + rigid penstock over a transient, in the plant
-hydraulic base rho*g*Q_R*H_R (derivation in physics_ref.euler_rigid_energy)."""
+hydraulic base rho*g*Q_R*H_R (derivation in vshp.reference.euler_rigid_energy)."""
 
 import numpy as np
 import pytest
 
-from physics_ref import DEFAULTS, PENSTOCKS, TURBINES, euler_rigid_energy, simpson, simulate
+from vshp.reference import DEFAULTS, PENSTOCKS, TURBINES, euler_rigid_energy, simpson, simulate
 
 NAMES = ["q_hr", "q_in", "q", "q_t", "kappa", "omega", "P_m", "x_st"]
 

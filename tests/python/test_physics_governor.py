@@ -4,7 +4,7 @@ ODEs of docs/model.md §4-§6 (T_d = 0: w' is domega/dt of the shaft)."""
 import numpy as np
 import pytest
 
-from physics_ref import DEFAULTS, TURBINES, linearised_plant, simulate
+from vshp.reference import DEFAULTS, TURBINES, linearised_plant, simulate
 
 P0, W0 = 0.6, 1.0
 # The FMU runs at 1e-9 and the reference at 1e-11: 1e-6 leaves room for the

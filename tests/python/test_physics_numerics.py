@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from physics_ref import ADAPTIVE, PENSTOCKS, RK4, TURBINES, Plant, simulate
+from vshp.reference import ADAPTIVE, PENSTOCKS, RK4, TURBINES, Plant, simulate
 
 MAIN = ["omega", "g", "P_m", "q", "h"]
 EULER_RIGID = dict(turbine_model=TURBINES["euler"], penstock_model=PENSTOCKS["rigid"])

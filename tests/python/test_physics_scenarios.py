@@ -4,7 +4,7 @@ and ending in the equilibrium of the final inputs."""
 import numpy as np
 import pytest
 
-from physics_ref import OUTPUTS, PENSTOCKS, TURBINES, Plant
+from vshp.reference import OUTPUTS, PENSTOCKS, TURBINES, Plant
 
 # id: (inputs at initialisation, change at t = 5 s, turbines)
 SCENARIOS = {

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from physics_ref import DEFAULTS, OUTPUTS, PENSTOCKS, TURBINES, Plant, eta_R, outputs_of, simulate
+from vshp.reference import DEFAULTS, OUTPUTS, PENSTOCKS, TURBINES, Plant, eta_R, outputs_of, simulate
 
 
 @pytest.mark.parametrize("penstock", ["rigid", "travelling_wave"])

@@ -1,6 +1,6 @@
 """Located governor switches (docs/model.md §6, D14) through the FMU: the
 Linearised plant with every limit against scipy with event location
-(physics_ref.linearised_plant_with_limits, written from the docs), in
+(vshp.reference.linearised_plant_with_limits, written from the docs), in
 Co-Simulation, across a switch on a communication point, in Model Exchange
 through FMPy's CVode with the event indicators, and across a saved state."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from physics_ref import DEFAULTS, TURBINES, Plant, linearised_plant_with_limits, simulate
+from vshp.reference import DEFAULTS, TURBINES, Plant, linearised_plant_with_limits, simulate
 
 NAMES = ["omega", "g", "P_m"]
 # The FMU at tolerance 1e-10 and the reference at 1e-12: the anti-windup

@@ -5,7 +5,7 @@ junction is a constant-head boundary."""
 import numpy as np
 import pytest
 
-from physics_ref import PENSTOCKS, TURBINES, delayed, simulate
+from vshp.reference import PENSTOCKS, TURBINES, delayed, simulate
 
 LOSSLESS = dict(penstock_model=PENSTOCKS["travelling_wave"], C_s=1e6, f_p0=0.0, f_p1=0.0, f_p2=0.0)
 

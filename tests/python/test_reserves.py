@@ -1,15 +1,12 @@
 """The frequency-reserve checker and the capacity search on synthetic traces whose
 verdicts are known by construction (no FMU, no grid)."""
 
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "analysis"))
-from vshp_grid import reserves  # noqa: E402
+from vshp.grid import reserves
 
 T = np.arange(0.0, 60.0001, 0.01)
 C = 0.2

@@ -2,7 +2,7 @@
 a hand-written FMU2Slave loop that does what the Rust host does (one
 fmi2DoStep of 10 ms and a GetReal of omega, P_m, g per step).
 
-    python scripts/bench_fmpy.py --fmu target/fmu/VSHP.fmu
+    vshp bench-fmpy --fmu target/fmu/VSHP.fmu
 """
 import argparse
 import shutil
@@ -76,11 +76,15 @@ def slave_loop(fmu):
         shutil.rmtree(unzipdir, ignore_errors=True)
 
 
-if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp bench-fmpy", description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", default="target/fmu/VSHP.fmu")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     w, res = simulate(a.fmu)
     print(f"simulate_fmu S2: {w:.3f} s ({w / STEPS * 1e6:.2f} us/step), final P_m {res['P_m'][-1]:.6f}")
     w, o, bare = slave_loop(a.fmu)
     print(f"FMU2Slave loop S2: {w:.3f} s ({w / STEPS * 1e6:.2f} us/step), bare doStep {bare * 1e6:.2f} us, final {o}")
+
+
+if __name__ == "__main__":
+    main()

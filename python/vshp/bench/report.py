@@ -2,25 +2,24 @@
 Rust host, FMPy vs the Rust host, the FLOP count of one RHS evaluation vs its
 measured cost, with the targets. Reads target/criterion (cargo bench --bench
 plant) and target/bench/rust_host.json (cargo bench --bench fmu_host), runs
-scripts/bench_scipy.py and scripts/bench_fmpy.py itself, prints the report
+vshp.bench.scipy_ref and vshp.bench.fmpy_host itself, prints the report
 and writes it as Markdown.
 
-    python scripts/bench_report.py --fmu target/fmu/VSHP.fmu --out target/bench/report.md
+    vshp bench --fmu target/fmu/VSHP.fmu --out target/bench/report.md
 """
 import argparse
 import json
 import os
-import sys
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import bench_fmpy  # noqa: E402
-import bench_scipy  # noqa: E402
-import bench_steps  # noqa: E402
+from .. import fmu_path, work_dir
+from . import fmpy_host as bench_fmpy
+from . import scipy_ref as bench_scipy
+from . import steps as bench_steps
 
-ROOT = Path(__file__).resolve().parent.parent
+TARGET = work_dir()
 
 # FLOPs of one RHS evaluation, Euler + travelling wave + governor, counted in
 # src/plant (system.rs evaluate, with dx): + - * / sqrt each 1; abs, min,
@@ -44,7 +43,7 @@ CLOCK_GHZ = 2.6  # BogoMIPS/2 of this machine's Xeon (no turbo information in a 
 
 
 def criterion(group, bench):
-    p = ROOT / "target/criterion" / group / bench.replace("/", "_") / "new/estimates.json"
+    p = TARGET / "criterion" / group / bench.replace("/", "_") / "new/estimates.json"
     if not p.exists():
         return None
     return json.loads(p.read_text())["median"]["point_estimate"]
@@ -74,14 +73,15 @@ def baseline(out, rust, fmu, base):
         f"{wall['before'] / wall['now']:.2f}x |")
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--fmu", default=str(ROOT / "target/fmu/VSHP.fmu"))
-    ap.add_argument("--out", default=str(ROOT / "target/bench/report.md"))
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"VSHP\")")
+    ap.add_argument("--out", default=str(TARGET / "bench/report.md"))
     ap.add_argument("--baseline", help="an earlier VSHP.fmu: S2 steps and time side by side "
                     "(its time comes from `VSHP_BASELINE_FMU=... cargo bench --bench fmu_host`)")
-    a = ap.parse_args()
-    rust = json.loads((ROOT / "target/bench/rust_host.json").read_text())
+    a = ap.parse_args(argv)
+    a.fmu = a.fmu or str(fmu_path("VSHP"))
+    rust = json.loads((TARGET / "bench/rust_host.json").read_text())
     dostep = {(d["config"], d["host"]): d for d in rust["dostep"]}
     ew = dostep[("euler/wave/adaptive", "dlopen")]
     lines = []

@@ -9,8 +9,9 @@ monotone in time within a step, and after a rejected step the samples
 beyond the new trial time are dropped. The load step at t = 5 s splits the
 run into two solve_ivp calls (the history carries over).
 
-    python scripts/bench_scipy.py          # prints wall time and the final state
+    vshp bench-scipy          # prints wall time and the final state
 """
+import argparse
 import math
 import time
 
@@ -141,7 +142,12 @@ def run_s2(t_end=300.0):
     }
 
 
-if __name__ == "__main__":
+def main(argv=None):
+    argparse.ArgumentParser(prog="vshp bench-scipy", description=__doc__.splitlines()[0]).parse_args(argv)
     r_ = run_s2()
     print(f"scipy solve_ivp RK45 S2: {r_['wall_s']:.2f} s wall, {r_['steps']} steps, {r_['nfev']} RHS calls")
     print("final [omega, x_i, g, q_hr, x_st, q_t] =", r_["final"])
+
+
+if __name__ == "__main__":
+    main()

@@ -7,11 +7,11 @@ the previous communication point, over 4, are the steps taken since. (A
 sample is added at the load step and samples closer than 1e-4*T_e are
 skipped: the count is exact to those few.)
 
-    python scripts/bench_steps.py target/fmu/VSHP.fmu [other.fmu ...]
+    vshp bench-steps target/fmu/VSHP.fmu [other.fmu ...]
 """
+import argparse
 import shutil
 import struct
-import sys
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -66,6 +66,12 @@ def s2_steps(fmu):
     return round(samples / SAMPLES_PER_STEP)
 
 
-if __name__ == "__main__":
-    for f in sys.argv[1:]:
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp bench-steps", description=__doc__.splitlines()[0])
+    ap.add_argument("fmus", nargs="+")
+    for f in ap.parse_args(argv).fmus:
         print(f"{f}: {s2_steps(f)} internal steps in S2")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,4 +1,4 @@
-"""What scripts/compare_fmus.py (VSHP) and scripts/compare_converter_fmus.py
+"""What vshp.compare.plant (VSHP) and vshp.compare.converter
 (Generator) share: one Co-Simulation run of an FMU build recording outputs, and the
 outputs two builds have in common."""
 
@@ -9,12 +9,12 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 
-def builds_from_command_line(description):
+def builds_from_command_line(prog, description, argv=None):
     """The OLD and NEW FMU paths of the command line, as `builds` returns them."""
-    ap = argparse.ArgumentParser(description=description)
+    ap = argparse.ArgumentParser(prog=prog, description=description)
     ap.add_argument("old")
     ap.add_argument("new")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     return builds((a.old, a.new))
 
 

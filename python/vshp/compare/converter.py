@@ -6,13 +6,14 @@ fmi2SetReal), every common output at every communication point. Inputs the
 old build lacks keep their defaults in the new one. Prints the largest
 difference; exits 1 if any output is not the same bits.
 
-    .venv/bin/python scripts/compare_converter_fmus.py OLD.fmu NEW.fmu
+    vshp compare-converter OLD.fmu NEW.fmu
 """
 
 import sys
 
 import numpy as np
-from fmu_compare import builds_from_command_line, simulate
+
+from .builds import builds_from_command_line, simulate
 
 DT, T_END = 0.01, 30.0
 
@@ -46,8 +47,9 @@ def run(unzipdir, md, names, start, events):
                             for t, kind, name, value in events])
 
 
-def main():
-    mds, dirs, names = builds_from_command_line(__doc__.splitlines()[0])
+def main(argv=None):
+    mds, dirs, names = builds_from_command_line("vshp compare-converter", __doc__.splitlines()[0],
+                                                argv)
     worst, identical = 0.0, True
     for label, (start, events) in EVENTS.items():
         y = [run(d, md, names, start, events) for d, md in zip(dirs, mds)]

@@ -3,13 +3,14 @@ every turbine and penstock model, a P_g step and an omega_ref step with the
 internal shaft and an omega_shaft step with the external one, every common output at every communication point, the default values of every
 other variable. Prints the largest difference; exits 1 if any is not 0.
 
-    .venv/bin/python scripts/compare_fmus.py OLD.fmu NEW.fmu
+    vshp compare OLD.fmu NEW.fmu
 """
 
 import sys
 
 import numpy as np
-from fmu_compare import builds_from_command_line, simulate
+
+from .builds import builds_from_command_line, simulate
 
 DT, T_END = 0.01, 60.0
 
@@ -22,8 +23,8 @@ def run(unzipdir, md, names, turbine, penstock, event):
                     events=[(500, "set", *event)])
 
 
-def main():
-    mds, dirs, names = builds_from_command_line(__doc__.splitlines()[0])
+def main(argv=None):
+    mds, dirs, names = builds_from_command_line("vshp compare", __doc__.splitlines()[0], argv)
     starts = [{v.name: v.start for v in md.modelVariables} for md in mds]
     changed = [n for n in starts[0] if n in starts[1] and starts[0][n] != starts[1][n]]
     worst = 0.0

@@ -19,16 +19,16 @@ P_g 0.5 -> 0.9 at t = 5 s, omega_ref = 1. The reference is the monolithic
 run: the same FMU with its internal shaft.
 """
 
-import pathlib
 import shutil
 import tempfile
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-FMU = ROOT / "target" / "fmu" / "VSHP.fmu"
-GENERATOR = ROOT / "target" / "fmu" / "Generator.fmu"
+from .. import fmu_path
+
+FMU = fmu_path("VSHP", check=False)
+GENERATOR = fmu_path("Generator", check=False)
 
 # S1 and the coupling set-up.
 P_G0, P_G1, T_STEP = 0.5, 0.9, 5.0
@@ -157,7 +157,7 @@ def max_error(rows, reference, ref_dt):
     return e_w, e_p
 
 
-# VSHP (internal shaft) + Generator.fmu: the system of ssp/SystemStructure.ssd.
+# VSHP (internal shaft) + Generator.fmu: the system of vshp/coupling/SystemStructure.ssd.
 PAIR_VSHP = {**S1_START, "shaft_model": 1, "P_g": P_G0}
 # The converter's speed guard and ramp limit are off, so that the pair runs S1's
 # plain load step through the 0.1 s lag (the guard would hold the speed above 0.86).

@@ -1,14 +1,14 @@
 """Shared pieces of the HELICS federation (docs/coupling.md, HELICS).
 
 The federation: one broker, one hydro federate per plant (VSHP.fmu, internal shaft,
-scripts/helics_hydro.py) and a generator federate (Generator.fmu instances,
-scripts/helics_generator.py), each in its own process, all on 127.0.0.1 here.
+vshp.coupling.helics_hydro) and a generator federate (Generator.fmu instances,
+vshp.coupling.helics_generator), each in its own process, all on 127.0.0.1 here.
 
 Keys, for plant i: the hydro federate publishes `plant<i>/omega` and `plant<i>/P_m` and
 subscribes to `gen<i>/P_g`; the generator federate publishes `gen<i>/P_g` and subscribes
 to `plant<i>/omega`.
 
-Timing (Jacobi, as scripts/coupling_common.py `fmu_pair`): over the step t_k -> t_k + h
+Timing (Jacobi, as vshp.coupling.common `fmu_pair`): over the step t_k -> t_k + h
 each side holds the other's output at t_k. Every federate is uninterruptible and makes
 two grants a step:
 
@@ -24,11 +24,7 @@ on which process runs first. The outputs at t = 0 are published in initializing 
 import json
 import pathlib
 import socket
-import sys
 import time
-
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
 
 CORE_TYPE = "zmq"
 LOOPBACK = "127.0.0.1"

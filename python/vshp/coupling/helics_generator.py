@@ -1,9 +1,9 @@
 """HELICS federate of the generators: one Generator.fmu instance (FMPy FMU2Slave) per
 plant it serves. For plant i it publishes `gen<i>/P_g` and subscribes to
-`plant<i>/omega`. Set-up as scripts/coupling_common.py `fmu_pair` (PAIR_GENERATOR:
-P* 0.5 -> 0.9 at 5 s, T_p = 0.1 s). Timing: scripts/helics_common.py.
+`plant<i>/omega`. Set-up as python/vshp/coupling/common.py `fmu_pair` (PAIR_GENERATOR:
+P* 0.5 -> 0.9 at 5 s, T_p = 0.1 s). Timing: vshp.coupling.helics_common.
 
-    python scripts/helics_generator.py --broker-port 23404 --first 0 --count 1 --out gen.json
+    python -m vshp.coupling.helics_generator --broker-port 23404 --first 0 --count 1 --out gen.json
 """
 
 import time
@@ -12,7 +12,8 @@ _T0 = time.time()
 
 import argparse  # noqa: E402
 
-import helics_common as hc  # noqa: E402
+from .. import fmu_path  # noqa: E402
+from . import helics_common as hc  # noqa: E402
 
 
 def main(argv=None):
@@ -21,11 +22,12 @@ def main(argv=None):
     p.add_argument("--first", type=int, default=0, help="first plant served")
     p.add_argument("--count", type=int, default=1, help="number of plants served")
     p.add_argument("--name", default=None, help="federate name (default gen<first>)")
-    p.add_argument("--fmu", default=str(hc.ROOT / "target" / "fmu" / "Generator.fmu"))
+    p.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"Generator\")")
     args = p.parse_args(argv)
+    args.fmu = args.fmu or str(fmu_path("Generator"))
 
     import helics as h
-    import coupling_common as cc
+    from . import common as cc
 
     clock = hc.Clock()
     clock.marks["process_start"] = _T0

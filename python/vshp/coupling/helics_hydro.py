@@ -1,9 +1,9 @@
 """HELICS federate of one hydro plant: VSHP.fmu (internal shaft) through FMPy's
 FMU2Slave. Publishes `plant<i>/omega` and `plant<i>/P_m`, subscribes to `gen<i>/P_g`.
-Scenario S1 set-up as scripts/coupling_common.py `fmu_pair` (PAIR_VSHP).
-Timing: scripts/helics_common.py.
+Scenario S1 set-up as vshp.coupling.common `fmu_pair` (PAIR_VSHP).
+Timing: vshp.coupling.helics_common.
 
-    python scripts/helics_hydro.py --broker-port 23404 --index 0 --out plant0.json
+    python -m vshp.coupling.helics_hydro --broker-port 23404 --index 0 --out plant0.json
 """
 
 import time
@@ -12,18 +12,20 @@ _T0 = time.time()
 
 import argparse  # noqa: E402
 
-import helics_common as hc  # noqa: E402
+from .. import fmu_path  # noqa: E402
+from . import helics_common as hc  # noqa: E402
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     hc.add_common_args(p)
     p.add_argument("--index", type=int, default=0, help="plant number i (keys plant<i>/...)")
-    p.add_argument("--fmu", default=str(hc.ROOT / "target" / "fmu" / "VSHP.fmu"))
+    p.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"VSHP\")")
     args = p.parse_args(argv)
+    args.fmu = args.fmu or str(fmu_path("VSHP"))
 
     import helics as h
-    import coupling_common as cc
+    from . import common as cc
 
     clock = hc.Clock()
     clock.marks["process_start"] = _T0

@@ -1,11 +1,11 @@
 """Run the HELICS federation on 127.0.0.1: a broker (helics_broker), N hydro federates
-(scripts/helics_hydro.py, VSHP.fmu) and the generator federate(s)
-(scripts/helics_generator.py, Generator.fmu), each a process started with subprocess
+(vshp.coupling.helics_hydro, VSHP.fmu) and the generator federate(s)
+(vshp.coupling.helics_generator, Generator.fmu), each a process started with subprocess
 and stopped by its pid at the end, on failure too. See docs/coupling.md, HELICS.
 
-    python scripts/helics_run.py                       # S1, 60 s at 10 ms, 1 plant, vs fmu_pair
-    python scripts/helics_run.py --plants 4 --generators each --dt 0.05
-    python scripts/helics_run.py --bench 1,4,16 --dt 0.05 --t-end 60   # the scaling table
+    vshp helics                       # S1, 60 s at 10 ms, 1 plant, vs fmu_pair
+    vshp helics --plants 4 --generators each --dt 0.05
+    vshp helics --bench 1,4,16 --dt 0.05 --t-end 60   # the scaling table
 """
 
 import argparse
@@ -18,9 +18,7 @@ import sys
 import tempfile
 import time
 
-import helics_common as hc
-
-SCRIPTS = hc.ROOT / "scripts"
+from . import helics_common as hc
 
 
 def _helics_broker():
@@ -51,12 +49,12 @@ def _stop(procs, grace=5.0):
             proc.wait()
 
 
-def run_processes(cmds, work, timeout, pids=None, cleanup=None, env=None):
+def run_processes(cmds, work, timeout, pids=None, cleanup=None):
     """Start every (name, argv) of `cmds` in `work` (log in work/<name>.log) and wait
     until all have exited 0. A process that fails, or a run longer than `timeout`,
     raises RuntimeError with the logs' tails; `cleanup` (if given) runs then. Every
     process started is stopped by its pid before this returns or raises. `pids` gets
-    each pid as it is started; `env` is their environment (default: this one's).
+    each pid as it is started.
     Returns (launch time, exit time, the Popen objects)."""
     procs, logs = [], []
     t_launch = time.time()
@@ -65,7 +63,7 @@ def run_processes(cmds, work, timeout, pids=None, cleanup=None, env=None):
             log = open(work / f"{name}.log", "wb")
             logs.append(log)
             procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                                          stdin=subprocess.DEVNULL, cwd=str(work), env=env))
+                                          stdin=subprocess.DEVNULL, cwd=str(work)))
             if pids is not None:
                 pids.append(procs[-1].pid)
         # Bounded wait: the federates end after their steps, the broker once every
@@ -133,12 +131,12 @@ def run(plants=1, dt=0.01, t_end=60.0, generators="shared", timeout=120.0, workd
 
     cmds = [("broker", broker_command(n_feds, port, net_timeout, timeout))]
     for i in range(plants):
-        cmds.append((f"hydro{i}", [py, str(SCRIPTS / "helics_hydro.py"), *common, *own_port(),
+        cmds.append((f"hydro{i}", [py, "-m", "vshp.coupling.helics_hydro", *common, *own_port(),
                                    "--index", str(i), "--out", str(work / f"hydro{i}.json"),
                                    *hydro_args]))
     for j in range(n_gen):
         first, count = (0, plants) if generators == "shared" else (j, 1)
-        cmds.append((f"gen{j}", [py, str(SCRIPTS / "helics_generator.py"), *common,
+        cmds.append((f"gen{j}", [py, "-m", "vshp.coupling.helics_generator", *common,
                                  *own_port(), "--first", str(first), "--count", str(count),
                                  "--out", str(work / f"gen{j}.json")]))
 
@@ -172,7 +170,7 @@ def _tail(path, n=30):
 
 
 def trajectories(result):
-    """Per plant i: rows (t, omega, P_m, P_g) in the layout of coupling_common.fmu_pair."""
+    """Per plant i: rows (t, omega, P_m, P_g) in the layout of vshp.coupling.common.fmu_pair."""
     p_g = {}
     for g in result["generator"]:
         for i, rows in zip(g["plants"], g["rows"]):
@@ -195,7 +193,7 @@ def max_difference(rows, reference):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="vshp helics", description=__doc__.splitlines()[0])
     p.add_argument("--plants", type=int, default=1)
     p.add_argument("--generators", choices=["shared", "each"], default="shared")
     p.add_argument("--dt", type=float, default=0.01)
@@ -204,7 +202,7 @@ def main(argv=None):
     p.add_argument("--bench", help="comma-separated plant counts: print the scaling table")
     args = p.parse_args(argv)
 
-    import coupling_common as cc
+    from . import common as cc
 
     ref = cc.fmu_pair(args.dt, args.t_end)
     counts = [int(n) for n in args.bench.split(",")] if args.bench else [args.plants]

@@ -1,10 +1,10 @@
 """VSHP.fmu + Generator.fmu as an SSP system simulated by FMPy.
 
-Builds target/ssp/VSHP_Generator.ssp from ssp/SystemStructure.ssd and the two
-packaged FMUs, and runs S1 (P* 0.5 -> 0.9 at 5 s) with every parameter given
+Builds target/ssp/VSHP_Generator.ssp (vshp.work_dir()) from the
+SystemStructure.ssd next to this module and the two FMUs (vshp.fmu_path), and runs S1 (P* 0.5 -> 0.9 at 5 s) with every parameter given
 through a ParameterSet named `component.variable`.
 
-Usage: python scripts/coupling_ssp.py [--stop-time 60] [--step 0.01]
+Usage: vshp ssp [--stop-time 60] [--step 0.01]
 """
 
 import argparse
@@ -14,8 +14,10 @@ import zipfile
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SSP = ROOT / "target" / "ssp" / "VSHP_Generator.ssp"
+from .. import fmu_path, work_dir
+
+SSD = pathlib.Path(__file__).resolve().parent / "SystemStructure.ssd"
+SSP = work_dir() / "ssp" / "VSHP_Generator.ssp"
 
 # S1 on the plant side; the load step comes from the generator's set-point.
 PARAMETERS = {
@@ -36,9 +38,9 @@ PARAMETERS = {
 def build_ssp(path=SSP):
     path.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-        z.write(ROOT / "ssp" / "SystemStructure.ssd", "SystemStructure.ssd")
-        for fmu in ("VSHP.fmu", "Generator.fmu"):
-            z.write(ROOT / "target" / "fmu" / fmu, f"resources/{fmu}")
+        z.write(SSD, "SystemStructure.ssd")
+        for fmu in ("VSHP", "Generator"):
+            z.write(fmu_path(fmu), f"resources/{fmu}.fmu")
     return path
 
 
@@ -49,11 +51,11 @@ def run(stop_time=60.0, step=0.01, parameters=None):
     return simulate_ssp(str(ssp), stop_time=stop_time, step_size=step, parameter_set=pset)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp ssp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--stop-time", type=float, default=60.0)
     ap.add_argument("--step", type=float, default=0.01)
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     r = run(args.stop_time, args.step)
     for row in r[:: max(1, round(5.0 / args.step))]:
         print(f"t = {row['time']:6.2f} s  omega = {row['vshp.omega']:.5f}  "

@@ -1,17 +1,17 @@
 """Coupling error of the external shaft + Python inertia against the
 monolithic (internal shaft) run of S1, as the Markdown table of
-docs/coupling.md. Usage: python scripts/coupling_table.py [--t-end 300]"""
+docs/coupling.md. Usage: vshp coupling-table [--t-end 300]"""
 
 import argparse
 import time
 
-import coupling_common as cc
+from . import common as cc
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__)
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp coupling-table", description=__doc__)
     ap.add_argument("--t-end", type=float, default=300.0)
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     ref = cc.monolithic(0.01, args.t_end)
     print("| step | derivatives | max abs error omega (pu) | max abs error P_m (pu) | wall time (s) |")
     print("|---|---|---|---|---|")

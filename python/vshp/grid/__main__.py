@@ -1,4 +1,4 @@
-"""CLI: `PYTHONPATH=analysis python -m vshp_grid study|report|run` (docs/grid-study.md)."""
+"""CLI: `vshp grid study|report|study50|report50|run` (also `python -m vshp.grid`; docs/grid-study.md)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from .unit import missing_fmus
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="vshp_grid", description=__doc__)
+    p = argparse.ArgumentParser(prog="vshp grid", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("study", help="every run, checks, HELICS; summary, figures and doc")
     s.add_argument("--out", default="results/grid")

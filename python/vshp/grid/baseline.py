@@ -79,7 +79,7 @@ def hygov_response(par: dict, p0, t, omega, k_i=1.0, gate=False, aux=None):
 def vshp_response(fmu, p0, t, omega, R_p, dt=0.01):
     """VSHP.fmu's Hygov turbine at fixed speed (external shaft, droop R_p, the D term
     off, as B1 runs) driven by the same speed trace: P_m at the times `t`."""
-    from vshp_analysis.fmu import CoSimulation
+    from ..fmu import CoSimulation
 
     with CoSimulation(fmu, {"turbine_model": 3, "shaft_model": 2, "R_p": R_p, "T_d": 0.0},
                       {"P_g": p0, "omega_shaft": float(omega(0.0))}, tolerance=1e-10,

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vshp_analysis.fmu import CoSimulation
+from ..fmu import CoSimulation
 
 from . import master
 from .unit import VSHP_FMU

@@ -74,7 +74,7 @@ def steady_droop(r) -> dict:
 
 
 def hygov_against_andes(r) -> dict:
-    """The scipy HYGOV of vshp_grid.baseline driven by the speed ANDES's machine had
+    """The scipy HYGOV of vshp.grid.baseline driven by the speed ANDES's machine had
     in a B0 run, against the mechanical power ANDES's HYGOV gave."""
     d = r.data
     t = d["t"]

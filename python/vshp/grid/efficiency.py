@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vshp_analysis.fmu import steady_state
+from ..fmu import steady_state
 
 from . import master
 from .unit import VSHP_FMU

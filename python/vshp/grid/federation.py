@@ -5,7 +5,7 @@ converter FMU and VSHP.fmu) as a unit federate, a broker, each its own process o
 Keys: the grid publishes `grid/f_bus8` and `grid/P_inj` (pu); the unit publishes
 `unit0/P_e` (its power command, pu of S_h) and `unit0/stopped` (1 once it stalled).
 
-Timing reproduces the single-process master (vshp_grid.master) call for call. Both
+Timing reproduces the single-process master (vshp.grid.master) call for call. Both
 federates are uninterruptible with a period of dt/2:
 
 - the unit, granted t_k, first steps VSHP t_k-1 -> t_k on the injection's line to
@@ -18,14 +18,13 @@ t_n once more for VSHP's last step. So each side sees exactly the values the mas
 hands it, whichever process runs first. After a stall the grid runs on with the
 unit's power at zero, as in the master.
 
-    PYTHONPATH=analysis python -m vshp_grid.federation compare
+    python -m vshp.grid.federation compare
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import pathlib
 import shutil
 import sys
@@ -35,14 +34,11 @@ from dataclasses import asdict
 
 import numpy as np
 
+from ..coupling import helics_common as hc
+from ..coupling import helics_run
 from . import master
 from .grid import Converter, Grid
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit
-
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-import helics_common as hc  # noqa: E402
-import helics_run  # noqa: E402
 
 KEY_F, KEY_P_INJ = "grid/f_bus8", "grid/P_inj"
 NAMES = CONVERTER_OUTPUTS + PLANT_OUTPUTS
@@ -176,13 +172,11 @@ def run(spec: master.Spec, timeout=600.0, pids=None) -> master.Result:
         net_timeout = max(20.0, timeout / 2)
         common = ["--broker-port", str(port), "--timeout", repr(net_timeout),
                   "--spec", json.dumps(asdict(spec))]
-        env_py = [sys.executable, "-m", "vshp_grid.federation"]
+        env_py = [sys.executable, "-m", "vshp.grid.federation"]
         cmds = [("broker", helics_run.broker_command(2, port, net_timeout, timeout)),
                 ("grid", [*env_py, "grid", *common, "--out", str(work / "grid.json")]),
                 ("unit", [*env_py, "unit", *common, "--out", str(work / "unit.json")])]
-        paths = [str(ROOT / "analysis"), *os.environ.get("PYTHONPATH", "").split(os.pathsep)]
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in paths if p))
-        t_launch, t_exit, procs = helics_run.run_processes(cmds, work, timeout, pids, env=env)
+        t_launch, t_exit, procs = helics_run.run_processes(cmds, work, timeout, pids)
         g = json.loads((work / "grid.json").read_text())
         u = json.loads((work / "unit.json").read_text())
     finally:

@@ -19,14 +19,15 @@ system base, so unit pu = system pu) and dispatched at `p0`:
 from __future__ import annotations
 
 import logging
-import pathlib
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import work_dir
+
 # Generated files (the merged Nordic 44 case).
-ROOT_TARGET = pathlib.Path(__file__).resolve().parents[2] / "target"
+ROOT_TARGET = work_dir()
 CONVERTER_CASE = "ieee14/ieee14_solar.xlsx"
 MACHINE_CASE = "ieee14/ieee14_full.xlsx"
 F_N = 60.0          # Hz

@@ -1,13 +1,13 @@
-"""The single-process co-simulation master: ANDES (vshp_grid.grid) and the unit at
+"""The single-process co-simulation master: ANDES (vshp.grid.grid) and the unit at
 bus 8, exchanging every `dt` = 20 ms (docs/grid-study.md). Three units, each rated
 100 MW and dispatched at `p0`:
 
-- `vshp`: the variable speed unit, converter FMU + VSHP.fmu (vshp_grid.unit). One
+- `vshp`: the variable speed unit, converter FMU + VSHP.fmu (vshp.grid.unit). One
   communication step t_k -> t_k+1: the converter steps with f(t_k); its P_e(t_k+1)
   goes into REECA1's Pref0 and ANDES steps; VSHP then steps drawing the power ANDES
   reports injected, on its line from t_k to t_k+1.
 - `B0`: the conventional fixed-speed unit of ANDES's own library, GENROU + HYGOV
-  (vshp_grid.baseline's mapping of the plant).
+  (vshp.grid.baseline's mapping of the plant).
 - `B1`: the same plant at fixed speed: VSHP.fmu with the external shaft and a
   permanent droop, under the GENROU at bus 8. ANDES steps with the mechanical power
   VSHP gave, extrapolated to the middle of the step; VSHP then steps on the line of
@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from vshp_analysis.fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
+from ..fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
 
 from . import baseline
 from .grid import IEEE14, Converter, Event, Grid, Machine

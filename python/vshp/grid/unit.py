@@ -23,11 +23,12 @@ from dataclasses import dataclass, field
 
 from fmpy.fmi1 import FMICallException
 
-from vshp_analysis.fmu import (FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, ROOT,
-                               CoSimulation)
+from .. import fmu_path
+from ..fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
 
-VSHP_FMU = ROOT / "target" / "fmu" / "VSHP.fmu"
-CONVERTER_FMU = ROOT / "target" / "fmu" / "Generator.fmu"
+# Where vshp.fmu_path finds them; `missing_fmus` names those not there.
+VSHP_FMU = fmu_path("VSHP", check=False)
+CONVERTER_FMU = fmu_path("Generator", check=False)
 
 # What the master records from each FMU after every step.
 CONVERTER_OUTPUTS = ["P_g", "P_e", "P_star", "P_lim"]
@@ -164,5 +165,5 @@ class Unit:
 
 
 def missing_fmus() -> list[pathlib.Path]:
-    """The FMUs the unit needs that are missing (build them with `cargo build --release`)."""
+    """The FMUs the unit needs that are missing (in a source checkout: `cargo build --release`)."""
     return [p for p in (VSHP_FMU, CONVERTER_FMU) if not p.is_file()]

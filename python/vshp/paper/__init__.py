@@ -2,8 +2,9 @@
 
 Modules:
 
-- `fmu`: driving the packaged FMU through FMPy (Co-Simulation runs, the
-  equilibrium at ExitInitializationMode, structural parameters).
+- `vshp.fmu` (shared with the grid study and the tests): driving the packaged
+  FMU through FMPy (Co-Simulation runs, the equilibrium at
+  ExitInitializationMode, structural parameters).
 - `linear`: the linear-analysis core in numpy (eigenvalues, frequency,
   damping, left/right eigenvectors, participation factors, writers).
 - `linearise`: A, B, C, D through Model Exchange and
@@ -13,7 +14,7 @@ Modules:
 - `sweeps`: E1-E3 eigenvalue sweeps and participation matrices.
 - `plots`, `report`: figures and docs/paper-reproduction.md.
 
-CLI: `PYTHONPATH=analysis python -m vshp_analysis --help`.
+CLI: `vshp paper --help`.
 """
 
 from .linear import ModalResult, modal_analysis  # noqa: F401

@@ -1,4 +1,4 @@
-"""CLI: `PYTHONPATH=analysis python -m vshp_analysis paper|steps|efficiency|eigen|linearise`."""
+"""CLI: `vshp paper [--fmu F] paper|linearise ...` (also `python -m vshp.paper ...`)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import pathlib
 import sys
 
-from . import fmu as F
+from .. import fmu as F
 from . import plots as PL
 from . import report as R
 from . import scenarios as S
@@ -21,7 +21,7 @@ def run_paper(fmu_path, out, figs, doc, eigen=True):
     out, figs = pathlib.Path(out), pathlib.Path(figs)
     out.mkdir(parents=True, exist_ok=True)
     figs.mkdir(parents=True, exist_ok=True)
-    md, _ = F.unpacked(str(fmu_path))
+    md, _ = F.unpacked(fmu_path)
     s = {"fmu": str(fmu_path), "guid": md.guid, "has_me": md.modelExchange is not None}
     defaults = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
                 and v.type == "Real"}
@@ -81,8 +81,8 @@ def run_paper(fmu_path, out, figs, doc, eigen=True):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="vshp_analysis", description=__doc__)
-    ap.add_argument("--fmu", default=str(F.DEFAULT_FMU))
+    ap = argparse.ArgumentParser(prog="vshp paper", description=__doc__)
+    ap.add_argument("--fmu", default=None, help="default: VSHP.fmu as vshp.fmu_path finds it")
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("paper", help="S1-S3, F1, claim 8, E1-E3 and docs/paper-reproduction.md")
     p.add_argument("--out", default="results/paper")
@@ -100,6 +100,7 @@ def main(argv=None):
     q.add_argument("--fd", action="store_true", help="central finite differences (cross-check)")
     q.add_argument("--out", default="results/linearise")
     a = ap.parse_args(argv)
+    a.fmu = a.fmu or str(F.locate_fmu("VSHP"))
     if a.cmd == "paper":
         run_paper(a.fmu, a.out, a.figures, a.doc, eigen=not a.no_eigen)
         return 0

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from . import fmu as F
+from .. import fmu as F
 from .linear import ModalResult, modal_analysis
 
 
@@ -67,7 +67,7 @@ def _operating_point(op) -> dict:
 
 
 def require_model_exchange(fmu_path, directional=True):
-    md, _ = F.unpacked(str(fmu_path))
+    md, _ = F.unpacked(fmu_path)
     if md.modelExchange is None:
         raise ModelExchangeUnavailable(
             f"{fmu_path} has no Model Exchange interface: the "
@@ -86,7 +86,7 @@ class _MESession(F.Session):
     """An ME instance in continuous-time mode at the equilibrium."""
 
     def __init__(self, fmu_path, params, op, name="linearise"):
-        md, unzipdir = F.unpacked(str(fmu_path))
+        md, unzipdir = F.unpacked(fmu_path)
         self.md = md
         self.vars = {v.name: v for v in md.modelVariables}
         self.fmu = F.FMU2ModelLogged(guid=md.guid, unzipDirectory=unzipdir,
@@ -199,7 +199,7 @@ def _prepare(params, operating_point):
     return params, _operating_point(operating_point)
 
 
-def linearise(fmu_path=F.DEFAULT_FMU, params=None, operating_point=None, drop_unused=True,
+def linearise(fmu_path=None, params=None, operating_point=None, drop_unused=True,
               ) -> LinearModel:
     """A, B, C, D of the FMU at the equilibrium for operating_point
     ((P_g, omega_ref) or a dict), from fmi2GetDirectionalDerivative:
@@ -221,7 +221,7 @@ def linearise(fmu_path=F.DEFAULT_FMU, params=None, operating_point=None, drop_un
                        drop_unused)
 
 
-def finite_difference_linearise(fmu_path=F.DEFAULT_FMU, params=None, operating_point=None,
+def finite_difference_linearise(fmu_path=None, params=None, operating_point=None,
                                 rel_step=1e-6, drop_unused=True) -> LinearModel:
     """Central finite differences of fmi2GetDerivatives and of the outputs
     with respect to the states (fmi2SetContinuousStates) and the inputs:

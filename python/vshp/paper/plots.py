@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import ScalarFormatter  # noqa: E402
 
-from .fmu import MODELS, TURBINE_LABEL  # noqa: E402
+from ..fmu import MODELS, TURBINE_LABEL  # noqa: E402
 
 STYLE = {"euler": dict(color="C0", ls="-"), "ieee": dict(color="C1", ls="--"),
          "hygov": dict(color="C2", ls="-."), "linearised": dict(color="C3", ls=":")}
@@ -20,7 +20,7 @@ STEP_PANELS = [("omega", r"speed $\omega$ (pu)"), ("P_m", r"power $P_m$ (pu)"),
 RE_LABEL, IM_LABEL = r"Re $\lambda$ (1/s)", r"Im $\lambda$ (rad/s)"
 
 
-# --- Helpers shared by every figure (also scripts/grid_unit_figures.py) ------------
+# --- Helpers shared by every figure (also vshp.tools.grid_unit_figures) ------------
 
 def figure(nrows=1, ncols=1, **kw):
     """Subplots under constrained layout, so titles, labels, colour bars and

@@ -9,7 +9,7 @@ import re
 
 import numpy as np
 
-from . import fmu as F
+from .. import fmu as F
 from .linear import write_rows_csv
 
 STEP_OUTPUTS = ["omega", "P_m", "g", "h", "q", "T_m", "h_j", "x_st", "q_hr", "eta_h",

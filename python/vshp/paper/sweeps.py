@@ -9,7 +9,7 @@ import pathlib
 
 import numpy as np
 
-from . import fmu as F
+from .. import fmu as F
 from .linear import classify_modes, result_to_dict, write_participation_csv, write_rows_csv
 from .linearise import ModelExchangeUnavailable, linearise
 

@@ -18,7 +18,7 @@ travelling wave and the rigid penstock, through the FMU (Co-Simulation,
 IEEE on the travelling wave has an algebraic flow and no threshold: its
 rows show the tolerance's part instead.
 
-    .venv/bin/python scripts/closure_convergence.py [--fmu F] [--out results] [--baseline F]
+    vshp closure-convergence [--fmu F] [--out results] [--baseline F]
 
 writes results/closure_convergence.json and prints the markdown tables of
 docs/model.md §4.5.
@@ -27,13 +27,11 @@ docs/model.md §4.5.
 import argparse
 import json
 import pathlib
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
-from physics_ref import PENSTOCKS, RK4, TURBINES, simulate  # noqa: E402
+from ..reference import PENSTOCKS, RK4, TURBINES, simulate
 
 NAMES = ["omega", "P_m", "g", "h"]
 THRESHOLDS = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
@@ -86,12 +84,12 @@ def table(case, rows):
     return "\n".join(lines)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp closure-convergence", description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", default=str(pathlib.Path("target") / "fmu" / "VSHP.fmu"))
     ap.add_argument("--out", default="results")
     ap.add_argument("--baseline", help="an other FMU whose default run is compared too")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     result = {}

@@ -4,17 +4,17 @@ deserialize_state: real serialized FMU states of every turbine and penstock
 model, before initialisation and after stepping, through FMPy; the first byte
 (5) tells the target to put in the build's GUID and recompute the checksum.
 call_sequence and values: byte programs that reach stepping quickly.
-Run: .venv/bin/python scripts/fuzz_seeds.py target/fmu/VSHP.fmu
+Run (in a source checkout): vshp fuzz-seeds target/fmu/VSHP.fmu
 """
 
-import pathlib
-import sys
+import argparse
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-CORPUS = ROOT / "fuzz" / "corpus"
+from .. import SOURCE_ROOT, fmu_path
+
+CORPUS = SOURCE_ROOT / "fuzz" / "corpus" if SOURCE_ROOT is not None else None
 
 
 def write(target, name, data):
@@ -102,8 +102,17 @@ def programs():
     write("values", "p_g", [0, 0, 1, 44, 12, 200, 230] + [0, 1, 3] * 20)
 
 
-if __name__ == "__main__":
-    states(sys.argv[1] if len(sys.argv) > 1 else str(ROOT / "target" / "fmu" / "VSHP.fmu"))
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp fuzz-seeds", description=__doc__.splitlines()[0])
+    ap.add_argument("fmu", nargs="?", help="default: vshp.fmu_path(\"VSHP\")")
+    a = ap.parse_args(argv)
+    if SOURCE_ROOT is None:
+        ap.error("the corpora are a source checkout's fuzz/corpus/: run it there")
+    states(a.fmu or str(fmu_path("VSHP")))
     programs()
     for d in sorted(CORPUS.iterdir()):
         print(d.name, len(list(d.iterdir())), "files", sum(f.stat().st_size for f in d.iterdir()), "bytes")
+
+
+if __name__ == "__main__":
+    main()

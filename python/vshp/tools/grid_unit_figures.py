@@ -9,21 +9,17 @@
   dip and, in one run, a speed dip) showing droop, virtual inertia and the
   speed guard.
 
-    .venv/bin/python scripts/grid_unit_figures.py --figures docs/figures --out results/grid_unit
+    vshp grid-unit-figures --figures docs/figures --out results/grid_unit
 """
 
 import argparse
 import math
 import pathlib
-import sys
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-sys.path.insert(0, str(ROOT / "analysis"))
-import coupling_common as cc  # noqa: E402
-from vshp_analysis.plots import figure, legend_right, save, style_axes  # noqa: E402
+from ..coupling import common as cc
+from ..paper.plots import figure, legend_right, save, style_axes
 
 HEADS = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1]
 POWERS = [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
@@ -170,12 +166,12 @@ def converter_figure(path):
     return runs
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp grid-unit-figures", description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", default=str(cc.FMU))
-    ap.add_argument("--figures", default=str(ROOT / "docs" / "figures"))
-    ap.add_argument("--out", default=str(ROOT / "results" / "grid_unit"))
-    a = ap.parse_args()
+    ap.add_argument("--figures", default="docs/figures")
+    ap.add_argument("--out", default="results/grid_unit")
+    a = ap.parse_args(argv)
     figures, out = pathlib.Path(a.figures), pathlib.Path(a.out)
     figures.mkdir(parents=True, exist_ok=True)
     out.mkdir(parents=True, exist_ok=True)

@@ -1,4 +1,4 @@
-"""The program that scripts/valgrind_fmpy.sh runs under valgrind memcheck:
+"""The program that scripts/valgrind_fmpy.sh runs (`python -m vshp.tools.valgrind_fmpy FMU`) under valgrind memcheck:
 FMPy drives the release VSHP.so through a short simulation (5 s with
 simulate_fmu) and through the low-level API: stepping with input changes,
 FMU states (get, set, serialize, deserialize, free), refused calls (their log

@@ -4,16 +4,13 @@ communication steps), largest difference over omega, P_m, g, q and h from
 the run at max_step 0.5 ms and tolerance 1e-13 of the reference FMU, per
 max_step and tolerance, for each FMU given.
 
-    python scripts/wave_accuracy.py --ref target/fmu/VSHP.fmu target/fmu/VSHP.fmu [baseline.fmu]
+    vshp wave-accuracy --ref target/fmu/VSHP.fmu target/fmu/VSHP.fmu [baseline.fmu]
 """
 import argparse
-import sys
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests/python"))
-from physics_ref import PENSTOCKS, TURBINES, simulate  # noqa: E402
+from ..reference import PENSTOCKS, TURBINES, simulate
 
 NAMES = ["omega", "P_m", "g", "q", "h"]
 WAVE = dict(turbine_model=TURBINES["euler"], penstock_model=PENSTOCKS["travelling_wave"])
@@ -26,11 +23,11 @@ def run(fmu, max_step, tol):
                     inputs=dict(P_g=0.9, omega_ref=1.0), events={50: dict(P_g=0.5)}, tolerance=tol)[1]
 
 
-def main():
-    ap = argparse.ArgumentParser()
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="vshp wave-accuracy", description=__doc__.splitlines()[0])
     ap.add_argument("--ref", required=True, help="FMU of the converged run")
     ap.add_argument("fmus", nargs="+")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     ref = run(a.ref, 5e-4, 1e-13)
     for fmu in a.fmus:
         print(f"\n{fmu}\n| max_step | " + " | ".join(f"tol {t:.0e}" for t in TOLS) + " |")

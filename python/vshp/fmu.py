@@ -180,6 +180,20 @@ class FMU2ModelLogged(_Logged, FMU2Model):
         self.enterContinuousTimeMode()
 
 
+def step_or_discard(fmu, t, dt, who="FMU"):
+    """fmi2DoStep(t, dt): None once the step is done, fmi2LastSuccessfulTime when the
+    FMU discarded it (stall, runaway, reversed flow); any other failure raises
+    RuntimeError with the FMU's log."""
+    try:
+        fmu.doStep(t, dt)
+    except FMICallException as e:
+        if e.status != FMI2_DISCARD:
+            raise RuntimeError(f"{who}: fmi2DoStep returned {e.status} at t = {t}: "
+                               f"{fmu.log_text()}") from e
+        return float(fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME))
+    return None
+
+
 class InitialisationError(RuntimeError):
     """ExitInitializationMode returned fmi2Error (e.g. an infeasible P_g)."""
 
@@ -267,26 +281,20 @@ class CoSimulation(Session):
         k0 = round(self.t / dt)
         rows = [self.fmu.getReal(vrs)]
         times = [self.t]
-        discarded, last = False, None
+        last = None
         for i in range(n):
             t = (k0 + i) * dt
             while events and events[0][0] <= t + 1e-9:
                 self.set(events.pop(0)[1])
-            try:
-                self.fmu.doStep(t, dt)
-            except FMICallException as e:
-                if e.status != FMI2_DISCARD:
-                    raise RuntimeError(f"fmi2DoStep returned {e.status} at t = {t}: "
-                                       f"{self.fmu.log_text()}") from e
-                discarded, last = True, self.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
-                rows.append(self.fmu.getReal(vrs))
+            last = step_or_discard(self.fmu, t, dt)
+            rows.append(self.fmu.getReal(vrs))
+            if last is not None:
                 times.append(last)
                 break
-            rows.append(self.fmu.getReal(vrs))
             times.append((k0 + i + 1) * dt)
         self.t = times[-1]
         Y = np.array(rows)
-        return Run(np.array(times), dict(zip(names, Y.T)), discarded, last,
+        return Run(np.array(times), dict(zip(names, Y.T)), last is not None, last,
                    [m for _, _, m in self.fmu.messages])
 
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..fmu import CoSimulation
-
 from . import master
 from .unit import VSHP_FMU
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..fmu import steady_state
-
 from . import master
 from .unit import VSHP_FMU
 

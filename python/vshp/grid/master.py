@@ -23,10 +23,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from fmpy.fmi1 import FMICallException
 
-from ..fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
-
+from ..fmu import CoSimulation, step_or_discard
 from . import baseline
 from .grid import IEEE14, Converter, Event, Grid, Machine
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit, UnitConfig
@@ -337,14 +335,9 @@ def _run_b1(spec: Spec):
             w1 = grid.machine_speed()
             plant.fmu.setReal(vr_w, [w0])
             plant.fmu.setRealInputDerivatives(vr_w, [1], [(w1 - w0) / dt])
-            try:
-                plant.fmu.doStep(t, dt)
-            except FMICallException as e:
-                if e.status != FMI2_DISCARD:
-                    raise RuntimeError(f"VSHP (B1): fmi2DoStep returned {e.status} at t = "
-                                       f"{t}: {plant.fmu.log_text()}") from e
-                stop = Stop("VSHP", float(plant.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)),
-                            plant.fmu.log_text())
+            last = step_or_discard(plant.fmu, t, dt, "VSHP (B1)")
+            if last is not None:
+                stop = Stop("VSHP", last, plant.fmu.log_text())
                 k += 1
                 break
             w0 = w1

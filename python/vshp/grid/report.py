@@ -9,7 +9,6 @@ import pathlib
 import numpy as np
 
 from ..paper.plots import figure, save, style_axes
-
 from . import baseline, conclusions, master, study
 from .conclusions import H_EFF_SHARE, NADIR_TOL_HZ, OMEGA_TOL, T_GUARD_TOL_S
 from .grid import F_N, I_MAX

@@ -12,7 +12,6 @@ import pathlib
 import numpy as np
 
 from ..paper.plots import figure, save, style_axes
-
 from . import conclusions, efficiency, master, reserves, study, study50
 from .conclusions import NADIR_TOL_HZ, OMEGA_TOL, T_GUARD_TOL_S
 from .nordic44 import Nordic44

@@ -21,10 +21,8 @@ from __future__ import annotations
 import pathlib
 from dataclasses import dataclass, field
 
-from fmpy.fmi1 import FMICallException
-
 from .. import fmu_path
-from ..fmu import FMI2_DISCARD, FMI2_LAST_SUCCESSFUL_TIME, CoSimulation
+from ..fmu import FMI2_DISCARD, CoSimulation, step_or_discard
 
 # Where vshp.fmu_path finds them; `missing_fmus` names those not there.
 VSHP_FMU = fmu_path("VSHP", check=False)
@@ -102,16 +100,10 @@ class Unit:
         return float(self.converter.get(["P_e"])[0])
 
     def _do_step(self, side: CoSimulation, name: str, t: float, dt: float) -> bool:
-        try:
-            side.fmu.doStep(t, dt)
-            return True
-        except FMICallException as e:
-            if e.status != FMI2_DISCARD:
-                raise RuntimeError(f"{name}: fmi2DoStep returned status {e.status} at "
-                                   f"t = {t}: {side.fmu.log_text()}") from e
-            last = side.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME)
-            self.stop = Stop(name, float(last), self._discard_messages())
-            return False
+        last = step_or_discard(side.fmu, t, dt, name)
+        if last is not None:
+            self.stop = Stop(name, last, self._discard_messages())
+        return last is None
 
     def _discard_messages(self) -> str:
         """The fmi2Discard messages of both instances. FMPy's logger proxy is one

@@ -12,6 +12,8 @@ import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
+from .. import fmu_path
+
 DT, STEPS, STEP_AT = 0.01, 30_000, 500
 
 
@@ -78,8 +80,9 @@ def slave_loop(fmu):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="vshp bench-fmpy", description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu", default="target/fmu/VSHP.fmu")
+    ap.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"VSHP\")")
     a = ap.parse_args(argv)
+    a.fmu = a.fmu or str(fmu_path("VSHP"))
     w, res = simulate(a.fmu)
     print(f"simulate_fmu S2: {w:.3f} s ({w / STEPS * 1e6:.2f} us/step), final P_m {res['P_m'][-1]:.6f}")
     w, o, bare = slave_loop(a.fmu)

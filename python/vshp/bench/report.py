@@ -10,6 +10,7 @@ and writes it as Markdown.
 import argparse
 import json
 import os
+import sys
 from pathlib import Path
 
 import numpy as np

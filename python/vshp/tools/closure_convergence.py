@@ -31,6 +31,7 @@ import time
 
 import numpy as np
 
+from .. import fmu_path
 from ..reference import PENSTOCKS, RK4, TURBINES, simulate
 
 NAMES = ["omega", "P_m", "g", "h"]
@@ -86,10 +87,11 @@ def table(case, rows):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="vshp closure-convergence", description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu", default=str(pathlib.Path("target") / "fmu" / "VSHP.fmu"))
+    ap.add_argument("--fmu", default=None, help="default: vshp.fmu_path(\"VSHP\")")
     ap.add_argument("--out", default="results")
     ap.add_argument("--baseline", help="an other FMU whose default run is compared too")
     args = ap.parse_args(argv)
+    args.fmu = args.fmu or str(fmu_path("VSHP"))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     result = {}

@@ -6,7 +6,7 @@
 //! Two hosts: `dlopen` loads binaries/linux64/VSHP.so out of
 //! target/fmu/VSHP.fmu (what any FMI importer does); `rlib` calls the same
 //! exported C functions (`vshp::exports`) linked into this binary. Results go to stdout and to
-//! target/bench/rust_host.json (read by scripts/bench_report.py).
+//! target/bench/rust_host.json (read by `vshp bench`, python/vshp/bench/report.py).
 //!
 //! Run: `cargo bench --bench fmu_host` (after `cargo build --release`, which
 //! packages the FMU), or `make bench`. VSHP_BENCH_QUICK=1 shortens it.

@@ -3,7 +3,7 @@ FMU2Slave/FMU2Model the tests, the paper's analyses and the grid study share,
 Co-Simulation runs, the equilibrium at ExitInitializationMode.
 
 Names are the FMU's interface contract (docs/model.md §9); the state
-layout is that of src/plant/system.rs (docs/model.md §7.1).
+layout is that of src/plant/system/mod.rs (docs/model.md §7.1).
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ FMI2_OK, FMI2_WARNING, FMI2_DISCARD, FMI2_ERROR = 0, 1, 2, 3
 FMI2_LAST_SUCCESSFUL_TIME = 2
 FMI2_TERMINATED = 3
 
-# The core states of src/plant/system.rs, in order; lumped tanh states follow.
+# The core states of src/plant/system/mod.rs, in order; lumped tanh states follow.
 CORE_STATES = ["omega", "x_st", "q_hr", "g", "x_i", "x_d", "flow"]
 FLOW_NAME = {"euler": "q_t", "ieee": "q", "hygov": "q", "linearised": "x_lin"}
 TANH_ORDER_MAX = 8

@@ -2,7 +2,7 @@
 10 ms communication steps, defaults), counted from outside, so that any
 build of this FMU can be compared (docs/performance.md): the travelling
 wave's history in the saved FMU state holds WAVE_SAMPLES_PER_STEP = 4
-samples per internal step (src/plant/system.rs), so the samples newer than
+samples per internal step (src/plant/system/wave_history.rs), so the samples newer than
 the previous communication point, over 4, are the steps taken since. (A
 sample is added at the load step and samples closer than 1e-4*T_e are
 skipped: the count is exact to those few.)

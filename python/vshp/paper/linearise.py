@@ -153,7 +153,7 @@ class _MESession(F.Session):
 
 
 def _display_names(session, params):
-    """State names: the layout's (src/plant/system.rs) when the FMU declares
+    """State names: the layout's (src/plant/system/mod.rs) when the FMU declares
     the full layout, otherwise the model description's."""
     layout = F.state_layout(params)
     if session.nx == len(layout):
@@ -173,7 +173,7 @@ def _finish(A, B, C, D, session, params, op, method, x0, u0, y0, drop_unused):
         if bad:
             raise RuntimeError(f"states {bad} should be held constant for {params} but have "
                                "non-zero derivative rows: the FMU's state layout differs from "
-                               "src/plant/system.rs as this tool assumes")
+                               "src/plant/system/mod.rs as this tool assumes")
     keep = used if drop_unused else np.ones(len(names), bool)
     idx = np.flatnonzero(keep)
     return LinearModel(

@@ -140,8 +140,8 @@ mod tests {
     /// The rated point of §4.1 on a rigid penstock without losses, in
     /// equilibrium: h_j = x_st at the rated head, opening kappa = 1.
     fn rated() -> (Parameters, Constants, Inlet<f64>, Instant) {
-        let p = Parameters::default();
-        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
+        let (p, c, mut at) = crate::plant::turbine::defaults_at(1.0, 1.0, 1.0);
+        at.g = p.Q_Rt / p.Q_R;
         let inlet = Inlet {
             f_p0: 0.0,
             f_p1: 0.0,
@@ -149,11 +149,6 @@ mod tests {
             x_st: p.H_Rt / p.H_R,
             q_hr: 0.0,
             end: LowerEnd::Rigid,
-        };
-        let at = Instant {
-            g: p.Q_Rt / p.Q_R,
-            omega: 1.0,
-            flow: 1.0,
         };
         (p, c, inlet, at)
     }

@@ -29,13 +29,7 @@ mod tests {
     #[test]
     fn hydraulics_at_the_design_point() {
         // g = q = h_0 = omega = 1: h = q^2/g^2 = 1 at rest, the IEEE power.
-        let p = Parameters::default();
-        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
-        let at = Instant {
-            g: 1.0,
-            omega: 1.0,
-            flow: 1.0,
-        };
+        let (p, c, at) = crate::plant::turbine::defaults_at(1.0, 1.0, 1.0);
         let hy = hydraulics(&p, &c, at);
         let P_m = p.A_t * (1.0 - p.q_nl);
         let eta_h = crate::plant::turbine::eta_h_by_hand(&p, P_m, 1.0, 1.0);

@@ -130,14 +130,8 @@ mod tests {
         // g = h = omega = 1: q = g*sqrt(h) = 1 with each penstock, the wave
         // arriving W+ = h + Z_0*q + f_p1*q^2, the lumped tanh at rest (y = 0),
         // the rigid column at rest.
-        let p = Parameters::default();
-        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
+        let (p, c, at) = crate::plant::turbine::defaults_at(1.0, 1.0, 1.0);
         let Z_0 = p.Z_0();
-        let at = Instant {
-            g: 1.0,
-            omega: 1.0,
-            flow: 1.0,
-        };
         let inlet = |end| Inlet {
             f_p0: p.f_p0,
             f_p1: p.f_p1,

@@ -38,17 +38,8 @@ mod tests {
     #[test]
     fn hydraulics_at_the_design_point() {
         // x = g = 1: P_m = g = 1, q = h = 1, at rest, whatever the speed.
-        let p = Parameters::default();
-        let c = Constants::new(&p, crate::plant::turbine::OPENING_QS);
-        let hy = hydraulics(
-            &p,
-            &c,
-            Instant {
-                g: 1.0,
-                omega: 1.3,
-                flow: 1.0,
-            },
-        );
+        let (p, c, at) = crate::plant::turbine::defaults_at(1.0, 1.3, 1.0);
+        let hy = hydraulics(&p, &c, at);
         assert!(hy.P_m == 1.0 && hy.q == 1.0 && hy.h == 1.0 && hy.d_flow == 0.0);
         let eta_h = crate::plant::turbine::eta_h_by_hand(&p, 1.0, 1.0, 1.0);
         assert!((hy.eta_h - eta_h).abs() < 1e-14);

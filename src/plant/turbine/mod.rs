@@ -131,6 +131,15 @@ pub fn ieee_power<R: Real>(A_t: f64, q_nl: f64, D_t: f64, h: R, q: R, g: R, omeg
     h * (q - q_nl) * A_t - g * (omega - 1.0) * D_t
 }
 
+/// The default plant's parameters and constants, and an instant of opening
+/// `g`, speed `omega` and flow state `flow`: the models' design-point tests.
+#[cfg(test)]
+fn defaults_at(g: f64, omega: f64, flow: f64) -> (Parameters, Constants, Instant<f64>) {
+    let p = Parameters::default();
+    let c = Constants::new(&p, OPENING_QS);
+    (p, c, Instant { g, omega, flow })
+}
+
 /// eta_h of the IEEE, Hygov and Linearised models by hand: P_m/(q*h) in pu
 /// of the hydraulic power, P_R/(rho*g*Q_R*H_R) = eta_R*Q_Rt*H_Rt/(Q_R*H_R).
 #[cfg(test)]

@@ -59,11 +59,15 @@ get, set and serialize its state. Per-unit quantities are on the bases <code>Q_R
             .iter()
             .filter(|v| v.derivative_of.is_some())
             .count();
+        let k = FMU.event_indicators;
         body += &format!(
             "<p>Model Exchange (same model identifier) exposes {n} continuous states, the \
 states of the <code>der_*</code> variables, in ascending value-reference order; the \
 travelling-wave penstock (a delay) runs there as the lumped tanh of the highest order (logged \
-at fmi2ExitInitializationMode). No event indicators; all nominals are 1.0.{}</p>\n",
+at fmi2ExitInitializationMode). It has {k} event indicators, the governor's switches \
+(the anti-windup rule engaging or releasing, the opening's reference reaching its limits, the \
+rate limit engaging or releasing): a host that does not enter Event Mode where one changes \
+sign leaves the governor's limits unswitched. All nominals are 1.0.{}</p>\n",
             if DIRECTIONAL_DERIVATIVES {
                 " fmi2GetDirectionalDerivative gives exact partial derivatives of derivatives \
 and outputs with respect to states and inputs."

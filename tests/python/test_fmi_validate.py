@@ -1,13 +1,16 @@
 """The FMU passes FMPy's validation and runs from FMPy's command line."""
 
 import pathlib
+import re
 import subprocess
 import sys
+import zipfile
 
 import numpy as np
 from fmpy.validation import validate_fmu
 
 FMPY = str(pathlib.Path(sys.executable).with_name("fmpy"))
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_validate_fmu_finds_no_problem(fmu_path):
@@ -76,3 +79,28 @@ def test_every_dependency_list_is_sorted(fmu_path):
         assert deps == sorted(deps) and len(set(deps)) == len(deps), u.attrib
     initial = structure.find("InitialUnknowns").findall("Unknown")
     assert [int(u.get("index")) for u in initial] == sorted(int(u.get("index")) for u in initial)
+
+
+def _page_facts(text):
+    """Interfaces, continuous states and event indicators a page or README states."""
+    states = re.search(r"(\d+) continuous states", text)
+    indicators = re.search(r"(\d+) event indicators", text)
+    return (int(states.group(1)) if states else None,
+            int(indicators.group(1)) if indicators else 0)
+
+
+def test_documentation_states_what_the_xml_declares(fmu_path, model_description):
+    """documentation/index.html and README.md's "Behaviour at the FMI boundary" say
+    what modelDescription.xml declares: the interfaces, the continuous states and
+    the event indicators."""
+    with zipfile.ZipFile(fmu_path) as z:
+        page = z.read("documentation/index.html").decode()
+    md = model_description
+    interfaces = "Co-Simulation and Model Exchange" if md.modelExchange else "Co-Simulation"
+    assert f"FMI 2.0 {interfaces}," in page
+    n_states = len(md.derivatives)
+    declared = (n_states, md.numberOfEventIndicators)
+    assert _page_facts(page) == declared, "documentation/index.html"
+    readme = (ROOT / "README.md").read_text()
+    boundary = readme.split("## Behaviour at the FMI boundary", 1)[1].split("\n## ", 1)[0]
+    assert _page_facts(boundary) == declared, "README.md, Behaviour at the FMI boundary"

@@ -21,7 +21,8 @@ pub mod plant;
 pub type Model = model::Hydro;
 
 /// The exported FMI 2.0 functions of VSHP.fmu, behind the default feature
-/// `fmu-exports`.
+/// `fmu-exports`: a crate that links the plant into an FMU of its own turns
+/// it off, so that its binary carries only its own fmi2* symbols.
 #[cfg(feature = "fmu-exports")]
 #[allow(unsafe_code)]
 pub mod exports {

@@ -134,11 +134,14 @@ pub unsafe extern "C" fn fmi2SetupExperiment<M: FmuModel>(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    let tolerance = boolean(toleranceDefined).then_some(tolerance);
-    let stop = boolean(stopTimeDefined).then_some(stopTime);
     // SAFETY: `c` is an instance of this FMU (the crate's contract).
     unsafe {
         with::<M>(c, Func::SetupExperiment, |i| {
+            // Made here from the arguments: made outside, the closure borrowed
+            // them, and memcheck took the optimiser's speculative test of a
+            // None's unwritten payload for a jump on uninitialised memory.
+            let tolerance = boolean(toleranceDefined).then_some(tolerance);
+            let stop = boolean(stopTimeDefined).then_some(stopTime);
             i.setup_experiment(tolerance, startTime, stop)
         })
     }

@@ -1,4 +1,4 @@
-"""CLI: `vshp grid study|report|study50|report50|run` (also `python -m vshp.grid`; docs/grid-study.md)."""
+"""CLI: `vshp grid study|report|study50|report50|pump|pump-report|run` (also `python -m vshp.grid`; docs/grid-study.md)."""
 
 from __future__ import annotations
 
@@ -40,6 +40,20 @@ def main(argv=None):
     n2.add_argument("--out", default="results/grid")
     n2.add_argument("--figures", default="docs/figures/grid/nordic44")
     n2.add_argument("--doc", default="docs/grid-study-50hz.md")
+    pm = sub.add_parser("pump", help="the unit pumping: trips in both systems, reserves "
+                        "in the 50 Hz one, against generating and a fixed-speed pump; rows "
+                        "into summary.json and reserves.json, sections into both docs")
+    pm.add_argument("--out", default="results/grid")
+    pm.add_argument("--doc", default="docs/grid-study.md")
+    pm.add_argument("--doc50", default="docs/grid-study-50hz.md")
+    pm.add_argument("--subset", action="store_true")
+    pm.add_argument("--jobs", type=int, default=1,
+                    help="runs at a time (default 1: each ANDES run is CPU heavy)")
+    pr = sub.add_parser("pump-report", help="the pumping sections and rows again from "
+                        "OUT/pumping")
+    pr.add_argument("--out", default="results/grid")
+    pr.add_argument("--doc", default="docs/grid-study.md")
+    pr.add_argument("--doc50", default="docs/grid-study-50hz.md")
     r = sub.add_parser("run", help="one run; its metrics as JSON")
     r.add_argument("--unit", default="vshp", choices=master.UNITS)
     r.add_argument("--turbine-model", type=int, default=1, choices=list(master.TURBINE_MODELS))
@@ -60,7 +74,14 @@ def main(argv=None):
     if args.cmd == "report":
         results, h_eff, c, cap = study.load(args.out)
         rows = study.write_summary(args.out, results, h_eff)
-        report.write_all(results, rows, c, cap, args.doc, args.figures)
+        report.write_all(results, rows, c, cap, args.doc, args.figures, args.out)
+        return
+    if args.cmd == "pump-report":
+        from . import pumping, report_pump
+
+        data = pumping.load(pathlib.Path(args.out) / pumping.STUDY)
+        pumping.write_results(args.out, data)
+        report_pump.write_docs(data, args.doc, args.doc50)
         return
     missing = missing_fmus()
     if missing:
@@ -73,6 +94,15 @@ def main(argv=None):
         report50.write_all(data, args.out, args.doc, args.figures)
         print(f"50 Hz study: {args.out}/{study50.SYSTEM}, {args.doc}", file=sys.stderr)
         return
+    if args.cmd == "pump":
+        from . import pumping, report_pump
+
+        data = pumping.run(not args.subset, args.jobs)
+        pumping.save(pathlib.Path(args.out) / pumping.STUDY, data)
+        pumping.write_results(args.out, data)
+        report_pump.write_docs(data, args.doc, args.doc50)
+        print(f"pumping: {args.out}/{pumping.STUDY}, {args.doc}, {args.doc50}", file=sys.stderr)
+        return
     if args.cmd == "run":
         res = master.run(master.Spec(args.unit, args.turbine_model, args.support, args.event,
                                      T_a=args.T_a, p0=args.p0, t_end=args.t_end))
@@ -84,7 +114,8 @@ def main(argv=None):
                                              resume=args.resume)
     c["jobs"] = args.jobs or batch.default_jobs()
     study.write(args.out, results, h_eff, c, cap)
-    report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures)
+    report.write_all(results, study.summary(results, h_eff), c, cap, args.doc, args.figures,
+                     args.out)
     print(f"grid study: {args.out}/summary.json, {args.doc}", file=sys.stderr)
 
 

@@ -121,3 +121,64 @@ def compare(unit_row, base_row) -> list[dict]:
                     "base": b, "difference": (a - b) * scale,
                     "verdict": {1: "better", -1: "worse", 0: "equal"}[_better(m, a, b)]})
     return out
+
+
+# --- Pumping (docs/grid-study.md and docs/grid-study-50hz.md, "Pumping") -------------
+# A pumping unit supports the grid when a frequency fall lowers its absorbed power:
+# its injection (negative) rises. Read with the 1 % measuring tolerance of the
+# reserve tests, on the power over 10 s after the event and the injection's extremes.
+PUMP_TOL = 0.01
+
+
+def pump_response(row, p_pump_min=None, p_pump_max=None) -> dict:
+    """A pumping run's response to a frequency fall: the right sign (it absorbs less
+    over the 10 s after the event, and never more than its dispatch), and within its
+    limits (the absorbed power, -P_inj, between P_pump_min and P_pump_max)."""
+    p0 = row["p0"]
+    absorbed_min, absorbed_max = -row["P_inj_max"], -row["P_inj_min"]
+    out = {"key": row["key"], "case": row["case"], "system": row["system"],
+           "energy_10s_pu_s": row["energy_10s_pu_s"],
+           "absorbed_min": absorbed_min, "absorbed_max": absorbed_max,
+           "absorbs_less": row["energy_10s_pu_s"] > 0.0,
+           "never_more_than_dispatch": absorbed_max <= -p0 * (1 + PUMP_TOL)}
+    out["right_sign"] = out["absorbs_less"] and out["never_more_than_dispatch"]
+    if p_pump_min is not None:
+        out["within_limits"] = (absorbed_min >= p_pump_min * (1 - PUMP_TOL)
+                                and absorbed_max <= p_pump_max * (1 + PUMP_TOL))
+    return out
+
+
+def pump_reserve_verdicts(rows) -> dict:
+    """Per product and T_a: the pumping unit's capacity against the same unit
+    generating and against the fixed-speed pump, and how much of its headroom down to
+    P_pump_min (the absorbed power's low limit) it sells. Per product: in how many
+    T_a the pump offers more than the generating unit, the spread of each over T_a,
+    whether the fixed-speed pump's is zero and every search brackets its capacity."""
+    out = {}
+    for product in sorted({r["product"] for r in rows}):
+        sel = [r for r in rows if r["product"] == product]
+        fixed = [r for r in sel if r["unit"] == "pump_fixed"]
+        pump = {r["T_a"]: r for r in sel if r["unit"] == "vshp" and r["operating_mode"] == 2}
+        gen = {r["T_a"]: r for r in sel if r["unit"] == "vshp" and r["operating_mode"] == 1}
+        per = []
+        for T_a in sorted(set(pump) & set(gen)):
+            p, g = pump[T_a], gen[T_a]
+            head_mw = (-p["p0"] - p["P_pump_min"]) * 100.0
+            per.append({"T_a": T_a, "pump_mw": p["capacity_mw"], "gen_mw": g["capacity_mw"],
+                        "difference_mw": p["capacity_mw"] - g["capacity_mw"],
+                        "headroom_mw": head_mw,
+                        "headroom_share": p["capacity_mw"] / head_mw if head_mw > 0 else None,
+                        "within_headroom": p["capacity_mw"] <= head_mw * (1 + PUMP_TOL)})
+        spread = (lambda d: max(r["capacity_mw"] for r in d.values())
+                  - min(r["capacity_mw"] for r in d.values()) if d else None)
+        out[product] = {
+            "per_T_a": per,
+            "pump_more": sum(x["difference_mw"] > 0 for x in per),
+            "cases": len(per),
+            "pump_spread_mw": spread(pump), "gen_spread_mw": spread(gen),
+            "fixed_mw": [r["capacity_mw"] for r in fixed],
+            "fixed_zero": bool(fixed) and all(r["capacity_mw"] == 0.0 for r in fixed),
+            "bracketed": all(r["fail_above"] is True and r["pass_at_capacity"] in (True, None)
+                             for r in sel),
+        }
+    return out

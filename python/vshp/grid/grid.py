@@ -13,7 +13,13 @@ system base, so unit pu = system pu) and dispatched at `p0`:
   same system with its GENROU at bus 8, the machine's inertia set to the unit's, and
   its governor either ANDES's HYGOV (the conventional unit, B0) or a pass-through of
   a mechanical power given from outside through `paux0` (the plant at fixed speed,
-  B1, and the probe machine of the effective-inertia search).
+  B1, and the probe machine of the effective-inertia search);
+- a pumping unit's grid side (`PumpLoad`): the converter case with its converter at
+  zero power and a constant-power load at the same bus drawing what the unit absorbs.
+  ANDES 2.0.0's REECA1 cannot absorb active power (its active-current floor `Ipmin`
+  is a constant 0, recomputed at every initialisation), so the absorbed power goes
+  through a load: the master writes the unit's command into the load's `Ppf` between
+  chunks; the converter at zero power still holds the bus voltage.
 """
 
 from __future__ import annotations
@@ -93,6 +99,15 @@ class Converter:
 
 
 @dataclass(frozen=True)
+class PumpLoad(Converter):
+    """A pumping unit at the unit bus: a constant-power load of the absorbed power
+    (`p0` < 0 is the injection), beside its converter held at zero."""
+
+
+PUMP_LOAD = "PQ_pump"
+
+
+@dataclass(frozen=True)
 class Machine:
     """A GENROU at bus 8 with inertia `M` = 2H = T_a (s). `governor`: "hygov" (ANDES's
     HYGOV with the parameters `hygov`) or "paux" (mechanical power from outside)."""
@@ -126,7 +141,13 @@ class IEEE14:
     s_base = S_BASE
     unit_bus = UNIT_BUS
     unit_genrou = UNIT_GENROU
+    unit_pv = UNIT_PV
     label = "IEEE 14-bus (60 Hz)"
+    # The unit pumping at |p0| is 26 % of this system's load more than generating
+    # at |p0|; its 100 MVA slack machine cannot carry it. The system's other loads
+    # go down by as much (Grid), so that its machines have the dispatch of the unit
+    # generating at |p0|: the two modes are compared on the same machines.
+    pump_balance = True
 
     def load(self, andes, machine: bool):
         return _load(andes, MACHINE_CASE if machine else CONVERTER_CASE)
@@ -154,6 +175,18 @@ class IEEE14:
         ss.PV.set("pmax", UNIT_PV, max(2.0, ss.PV.get("pmax", UNIT_PV)), attr="v")
 
 
+def _balance_loads(ss, p_less):
+    """Every PQ load scaled (P and Q alike) so that their active power falls by
+    `p_less` (system base)."""
+    total = float(np.sum(ss.PQ.p0.v))
+    scale = 1.0 - p_less / total
+    if scale <= 0:
+        raise ValueError(f"the loads ({total} pu) cannot fall by {p_less} pu")
+    for name in ("p0", "q0"):
+        par = getattr(ss.PQ, name)
+        par.v[:] = np.asarray(par.v, dtype=float) * scale
+
+
 class Grid:
     """One ANDES system (`system`, default the IEEE 14-bus case) with the unit `unit`
     (Converter or Machine), power flow solved, ready to step from t = 0. `p0` is the
@@ -166,8 +199,23 @@ class Grid:
         self.system = system = system or IEEE14()
         self.f_n, self._pu = system.f_n, S_H / system.s_base
         machine = isinstance(unit, Machine)
+        pump = isinstance(unit, PumpLoad)
+        if pump and event is not None and event.kind == "fault":
+            # A fault's loads are constant current (below): the load would not hold
+            # the power the master writes.
+            raise ValueError("a pumping unit's load is constant power: no fault event")
         ss = system.load(andes, machine)
         system.prepare(ss, unit)
+        if pump:
+            if system.pump_balance:
+                _balance_loads(ss, -2.0 * p0 * self._pu)
+            ss.add("PQ", dict(idx=PUMP_LOAD, bus=system.unit_bus, p0=-p0 * self._pu, q0=0.0,
+                              Vn=ss.Bus.get("Vn", system.unit_bus)))
+            # The converter at zero power must absorb the reactive power its bus
+            # needs: its reactive-current floor Iolim at ANDES's default, -1.5 (the
+            # stock IEEE 14-bus data's 0 clamps it at the start).
+            k = list(ss.REGCA1.bus.v).index(system.unit_bus)
+            ss.REGCA1.set("Iolim", ss.REGCA1.idx.v[k], -1.5, attr="v")
         ss.add("BusFreq", dict(idx=UNIT_BUSFREQ, bus=system.unit_bus, Tf=0.02, Tw=0.02,
                                fn=system.f_n))
         if machine:
@@ -192,6 +240,9 @@ class Grid:
         ss.PQ.config.p2p, ss.PQ.config.p2i, ss.PQ.config.p2z = (
             (0.0, 1.0, 0.0) if event is not None and event.kind == "fault" else (1.0, 0.0, 0.0))
         system.dispatch(ss, p0)
+        if pump:
+            # The host's share as for any dispatch; the converter itself at zero.
+            ss.PV.set("p0", system.unit_pv, 0.0, attr="v")
         if not ss.PFlow.run():
             raise RuntimeError("ANDES power flow did not converge")
         cfg = ss.TDS.config
@@ -209,6 +260,7 @@ class Grid:
         self._omega_addr = np.array(ss.GENROU.omega.a)
         # The machines' M on the system base (ANDES converts it at setup).
         self.M = np.array(ss.GENROU.M.v, dtype=float)
+        self._load = None
         if machine:
             k = list(ss.GENROU.idx.v).index(system.unit_genrou)
             self._pe_addr = ss.GENROU.Pe.a[k]
@@ -220,6 +272,8 @@ class Grid:
             k = list(ss.REGCA1.bus.v).index(system.unit_bus)
             self._pe_addr = ss.REGCA1.Pe.a[k]
             self._gen = ss.REGCA1.idx.v[k]
+            if pump:
+                self._load = list(ss.PQ.idx.v).index(PUMP_LOAD)
             self.p0 = self.unit_power_command()
 
     @staticmethod
@@ -246,10 +300,16 @@ class Grid:
         self.t = t_next
 
     def set_unit_power(self, p):
-        """The converter's power command (pu of S_h), into REECA1's Pref0."""
-        self.ss.RenGen.set_pref(self.ss, self._gen, p * self._pu)
+        """The converter's power command (pu of S_h), into REECA1's Pref0; a pumping
+        unit's (negative) into its load's Ppf."""
+        if self._load is None:
+            self.ss.RenGen.set_pref(self.ss, self._gen, p * self._pu)
+        else:
+            self.ss.PQ.Ppf.v[self._load] = -p * self._pu
 
     def unit_power_command(self):
+        if self._load is not None:
+            return -float(self.ss.PQ.Ppf.v[self._load]) / self._pu
         return float(self.ss.RenGen.get_pref(self.ss, self._gen)) / self._pu
 
     def set_mechanical_power(self, p):
@@ -266,8 +326,12 @@ class Grid:
         return float(self.ss.dae.y[self._f_addr])
 
     def unit_power(self):
-        """Active power the unit injects at bus 8 (pu of S_h)."""
-        return float(self.ss.dae.y[self._pe_addr]) / self._pu
+        """Active power the unit injects at its bus (pu of S_h); a pumping unit's
+        load draws its Ppf (constant power), the converter beside it ~0."""
+        p = float(self.ss.dae.y[self._pe_addr])
+        if self._load is not None:
+            p -= float(self.ss.PQ.Ppf.v[self._load])
+        return p / self._pu
 
     def machine_speed(self):
         """The bus-8 machine's speed (pu)."""

@@ -12,6 +12,12 @@ bus 8, exchanging every `dt` = 20 ms (docs/grid-study.md). Three units, each rat
   permanent droop, under the GENROU at bus 8. ANDES steps with the mechanical power
   VSHP gave, extrapolated to the middle of the step; VSHP then steps on the line of
   the machine's speed from t_k to t_k+1.
+- `pump_fixed`: a fixed-speed pump at bus 8: a constant load of its absorbed power
+  (it absorbs the one power grid frequency and head set, uncontrolled: no reserve to
+  offer short of tripping).
+
+The variable speed unit also pumps (VSHP's `operating_mode` 2, `p0` < 0: the
+absorbed power); its grid side is then a load (vshp.grid.grid.PumpLoad).
 
 A stall (VSHP's fmi2Discard) ends the unit, not the grid: from the last time both
 sides reached, the unit's power is zero (the unit trips) and the grid runs on.
@@ -26,7 +32,7 @@ import numpy as np
 
 from ..fmu import CoSimulation, step_or_discard
 from . import baseline
-from .grid import IEEE14, Converter, Event, Grid, Machine
+from .grid import IEEE14, Converter, Event, Grid, Machine, PumpLoad
 from .unit import CONVERTER_OUTPUTS, PLANT_OUTPUTS, Stop, Unit, UnitConfig
 
 DT = 0.02
@@ -35,6 +41,11 @@ P0 = 0.6
 T_A = 6.0
 TURBINE_MODELS = {1: "Euler", 2: "IEEE", 3: "Hygov", 4: "Linearised"}
 UNITS = ("vshp", "B0", "B1")
+FIXED_PUMP = "pump_fixed"
+# Pumping: VSHP's operating_mode, and the study's absorbed power (pu, as the injection).
+PUMPING = 2
+PUMP_PLANT = (("operating_mode", PUMPING),)
+P_PUMP = -0.9
 
 EVENTS = {
     # A 40 MW unit (GENROU_2, H = 6.5 s) leaves: the largest single loss the system
@@ -122,7 +133,7 @@ class Spec:
         unit = (f"vshp-{TURBINE_MODELS[self.turbine_model].lower()}-{self.support}"
                 if self.unit == "vshp" else
                 f"B1-{TURBINE_MODELS[self.turbine_model].lower()}" if self.unit == "B1"
-                else "B0")
+                else self.unit)
         extra = "".join(f"-{k}{v:g}" for k, v in self.plant + self.conv)
         extra += f"-ffr{self.ffr:.6g}" if self.ffr else ""
         prefix = "" if self.system == "ieee14" else f"{self.system}-"
@@ -137,6 +148,13 @@ class Spec:
 
     def grid(self, unit) -> Grid:
         return Grid(unit, self.p0, self.event_obj(), self.dt, self.grid_system())
+
+    @property
+    def operating_mode(self) -> int:
+        """1 generating, 2 pumping (VSHP's parameter; the fixed-speed pump pumps)."""
+        if self.unit == FIXED_PUMP:
+            return PUMPING
+        return int(dict(self.plant).get("operating_mode", 1)) if self.unit != "B0" else 1
 
 
 GRID_COLUMNS = ["f_coi", "f_bus8", "P_inj"]
@@ -206,7 +224,8 @@ def unit_config(spec: Spec) -> UnitConfig:
 
 def run(spec: Spec) -> Result:
     t0 = time.perf_counter()
-    runner = {"vshp": _run_vshp, "B0": _run_b0, "B1": _run_b1}[spec.unit]
+    runner = {"vshp": _run_vshp, "B0": _run_b0, "B1": _run_b1,
+              FIXED_PUMP: _run_fixed_pump}[spec.unit]
     rec, stop, timing = runner(spec)
     timing = dict(timing, total_s=time.perf_counter() - t0, steps=len(rec.rows) - 1)
     return Result(spec, rec.columns(), stalled=stop is not None,
@@ -223,7 +242,7 @@ def _grid_only(grid: Grid, rec: Recorder, k0: int, n: int, dt: float, outputs=di
 def _run_vshp(spec: Spec):
     cfg = unit_config(spec)
     dt, n = spec.dt, round(spec.t_end / spec.dt)
-    grid = spec.grid(Converter())
+    grid = spec.grid(PumpLoad() if spec.operating_mode == PUMPING else Converter())
     rec = Recorder()
     t_unit = t_grid = 0.0
     with Unit(cfg, f0=grid.unit_frequency()) as unit:
@@ -254,6 +273,19 @@ def _run_vshp(spec: Spec):
         grid.set_unit_power(0.0)
         _grid_only(grid, rec, k, n, dt)
     return rec, stop, {"grid_s": t_grid, "unit_s": t_unit}
+
+
+def _run_fixed_pump(spec: Spec):
+    """The fixed-speed pump: its load held at the dispatch; the grid alone."""
+    if spec.p0 >= 0:
+        raise ValueError(f"a pump absorbs power: p0 = {spec.p0} must be negative")
+    dt, n = spec.dt, round(spec.t_end / spec.dt)
+    grid = spec.grid(PumpLoad())
+    rec = Recorder()
+    rec.add(0.0, grid.sample(), {})
+    a = time.perf_counter()
+    _grid_only(grid, rec, 0, n, dt)
+    return rec, None, {"grid_s": time.perf_counter() - a}
 
 
 def _run_b0(spec: Spec):
@@ -446,14 +478,17 @@ def metrics(r: Result) -> dict:
         "system": s.system,
         "f_nominal_hz": f_n,
         "unit": s.unit,
-        "turbine_model": s.turbine_model if s.unit != "B0" else None,
-        "turbine": TURBINE_MODELS[s.turbine_model] if s.unit != "B0" else "HYGOV",
+        "turbine_model": s.turbine_model if s.unit in ("vshp", "B1") else None,
+        "turbine": {"B0": "HYGOV", FIXED_PUMP: None}.get(s.unit,
+                                                         TURBINE_MODELS[s.turbine_model]),
+        "operating_mode": s.operating_mode,
         "case": s.support if s.unit == "vshp" else s.unit,
         "event": s.event,
         "T_a": s.T_a,
         "p0": s.p0,
         "dt": s.dt,
-        "speed_reference": int(plant.get("speed_reference", 1)) if s.unit != "B0" else None,
+        "speed_reference": (int(plant.get("speed_reference", 1)) if s.unit in ("vshp", "B1")
+                            else None),
         "h_0": float(plant.get("h_0", 1.0)),
         "converter": dict(s.conv) or None,
         "ffr_capacity_pu": s.ffr or None,
@@ -467,10 +502,11 @@ def metrics(r: Result) -> dict:
         "t_second_dip_s": None if dip is None else dip[1],
         "energy_10s_pu_s": delivered_energy(t, d["P_inj"], te or 0.0, 10.0),
         "energy_30s_pu_s": delivered_energy(t, d["P_inj"], te or 0.0, 30.0),
-        "omega_min": _nan_or(np.nanmin(omega)),
+        "omega_min": _nan_or(np.nanmin(omega)) if np.isfinite(omega).any() else None,
         "t_guard_s": None if len(below) == 0 else float(t[below[0]] - (te or 0.0)),
         "omega_end_slope": end_slope(t, omega),
         "P_g_max": _nan_or(np.nanmax(d["P_g"])) if s.unit == "vshp" else None,
+        "P_g_min": _nan_or(np.nanmin(d["P_g"])) if s.unit == "vshp" else None,
         "P_inj_max": float(d["P_inj"].max()),
         "P_inj_min": float(d["P_inj"].min()),
         "stalled": bool(r.stalled),

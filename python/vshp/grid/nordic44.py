@@ -175,6 +175,10 @@ class Nordic44:
     s_base = S_BASE
     unit_bus = UNIT_BUS
     unit_genrou = UNIT_GENROU
+    unit_pv = UNIT_PV
+    # A pumping unit's 90 MW is 0.2 % of this system's load: the host and the slack
+    # take it, as for any dispatch.
+    pump_balance = False
     label = "Nordic 44-bus (50 Hz)"
     # OULU's equivalent, 1350 MW, the largest loss whose nadir (49.65 Hz with no
     # support) is below FFR's 49.7 Hz activation; GENROU_13 in the merged case.

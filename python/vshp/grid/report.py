@@ -634,7 +634,7 @@ def write_doc(path, rows, c, cap, fig_dir):
     return t
 
 
-def write_all(results, rows, c, cap, doc, fig_dir):
+def write_all(results, rows, c, cap, doc, fig_dir, out=None):
     fig_dir = pathlib.Path(fig_dir)
     fig_dir.mkdir(parents=True, exist_ok=True)
     for old in fig_dir.glob("*.png"):
@@ -650,4 +650,8 @@ def write_all(results, rows, c, cap, doc, fig_dir):
         capability_figure(cap, fig_dir / "capability.png")
         envelope_figure(cap, fig_dir / "envelope.png")
     pathlib.Path(doc).write_text(write_doc(doc, rows, c, cap, fig_dir))
+    if out is not None:
+        from . import report_pump
+
+        report_pump.refresh(out, doc, "ieee14")
 

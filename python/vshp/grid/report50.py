@@ -496,11 +496,16 @@ def write_all(data, out, doc, figures):
     rows = summary_rows(data)
     study.update_summary(out, rows)
     summary = json.loads((out / "summary.json").read_text())
-    data = dict(data, ieee14_rows=[r for r in summary if r.get("system", "ieee14") == "ieee14"])
+    data = dict(data, ieee14_rows=[r for r in summary if r.get("system", "ieee14") == "ieee14"
+                                   and r.get("study", "main") == "main"])
     res_rows = reserve_rows(data)
-    (out / "reserves.json").write_text(json.dumps(
+    # The pumping study's rows (vshp.grid.pumping) stay.
+    path = out / "reserves.json"
+    pumping = [r for r in json.loads(path.read_text()) if r.get("study") == "pumping"] \
+        if path.is_file() else []
+    path.write_text(json.dumps(
         [{k: v for k, v in r.items() if k != "at_capacity"} | {"at_capacity": r["at_capacity"]}
-         for r in res_rows], indent=1, default=study50.json_default))
+         for r in res_rows] + pumping, indent=1, default=study50.json_default))
     full_rows = [dict(r, trace=x.get("trace")) for r, x in zip(res_rows, data["reserves"])]
     fig = pathlib.Path(figures)
     fig.mkdir(parents=True, exist_ok=True)
@@ -512,3 +517,6 @@ def write_all(data, out, doc, figures):
         b0 = next((r for r in rows if r["unit"] == "B0" and r["event"] == "trip"), None)
         sweep_figure(table, b0, fig / "sweep.png")
     write_doc(doc, data, rows, full_rows, fig)
+    from . import report_pump
+
+    report_pump.refresh(out, doc, study50.SYSTEM)

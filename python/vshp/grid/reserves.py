@@ -13,7 +13,10 @@ search for the largest capacity each unit can offer.
   frequency imposed on the unit's controls (the unit on an infinite bus).
 
 The delivered power is the injection minus what the unit injects without the
-reserve in the same event. Power and rates are read with a measuring tolerance of
+reserve in the same event. Pumping, the reserve up is absorbing less: the same
+delivered power, the injection rising from its negative dispatch, bounded by the
+pump's low limit P_pump_min (the zone's low speed limit); the shaft's kinetic energy
+then flows to the water, not to the grid. Power and rates are read with a measuring tolerance of
 1 %: "full" is at least 99 % of the capacity, a deactivation at most 1 % faster
 than its limit.
 """
@@ -207,10 +210,10 @@ def fcrd_converter(capacity) -> dict:
 
 
 def rig_vshp(turbine_model, T_a, converter, frequency, t_end, p0=master.P0, plant=(),
-             dt=master.DT) -> tuple[dict, bool]:
+             dt=master.DT) -> tuple[dict, object]:
     """The variable speed unit on an infinite bus: converter and VSHP.fmu, the grid's
     frequency imposed (`frequency(t)` in pu, held over each communication step), the
-    injection the command. Returns (trace, stalled)."""
+    injection the command. Returns (trace, the unit's Stop or None)."""
     from .unit import Unit, UnitConfig
 
     cfg = UnitConfig(turbine_model=turbine_model, p0=p0, converter=converter,
@@ -229,8 +232,11 @@ def rig_vshp(turbine_model, T_a, converter, frequency, t_end, p0=master.P0, plan
             rows.append([t + dt, p - p0, *map(float, unit.plant.get(names)),
                          float(unit.converter.get(["P_sust"])[0])])
         stop = unit.stop
-    return dict(zip(["t", "dp", *names, "P_sust"], np.array(rows, dtype=float).T)), \
-        stop is not None
+    return dict(zip(["t", "dp", *names, "P_sust"], np.array(rows, dtype=float).T)), stop
+
+
+def _stop_fields(stop) -> dict:
+    return {"stalled": stop is not None, "stop_message": "" if stop is None else stop.message}
 
 
 def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT) -> dict:
@@ -240,10 +246,22 @@ def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT
     def frequency(t):
         return 1.0 if t < T_STEP - 1e-9 else f_step
 
-    trace, stalled = rig_vshp(turbine_model, T_a, fcrd_converter(capacity), frequency,
-                              T_STEP + FCRD_TEST_S, p0, plant, dt)
-    verdict = check_fcrd(trace["t"], trace["dp"], capacity, T_STEP, omega=trace["omega"])
-    return {"trace": trace, "stalled": stalled, **verdict}
+    trace, stop = rig_vshp(turbine_model, T_a, fcrd_converter(capacity), frequency,
+                           T_STEP + FCRD_TEST_S, p0, plant, dt)
+    # The speed guard's criterion is a generating unit's: pumping, the guard is off
+    # and the zone's low speed limit stops the run instead (a stall fails the test).
+    guarded = dict(plant).get("operating_mode", 1) != master.PUMPING
+    verdict = check_fcrd(trace["t"], trace["dp"], capacity, T_STEP,
+                         omega=trace["omega"] if guarded else None)
+    return {"trace": trace, **_stop_fields(stop), **verdict}
+
+
+def fcrd_fixed_pump(capacity, dt=master.DT) -> dict:
+    """The fixed-speed pump's FCR-D step test: a constant load's absorbed power does
+    not depend on the frequency imposed, so the delivered power is zero throughout."""
+    t = np.arange(0.0, T_STEP + FCRD_TEST_S + 1e-9, dt)
+    trace = {"t": t, "dp": np.zeros_like(t)}
+    return {"trace": trace, "stalled": False, **check_fcrd(t, trace["dp"], capacity, T_STEP)}
 
 
 def fcrd_b0(capacity, p0=master.P0, dt=0.01) -> dict:
@@ -266,10 +284,17 @@ G_MAX = baseline.PLANT["g_max"]
 G_RATE = baseline.PLANT["g_rate"]
 
 
-def active_limits(trace, capacity, p0, t_demand=T_STEP) -> list[str]:
+def active_limits(trace, capacity, p0, t_demand=T_STEP, pump=None) -> list[str]:
     """What bound the unit in a test: its speed guard, its gate's limit or rate, the
-    capability bound P_avail on the sustained power, the converter's rating."""
+    capability bound P_avail on the sustained power, the converter's rating; pumping
+    (`pump` = (P_pump_min, P_pump_max)), the pump's low limit: the absorbed power
+    down to within 1 % of P_pump_min."""
     t, out = trace["t"], []
+    if pump is not None:
+        # The guide vanes stand at g_pump and the guard is off: only the zone binds.
+        if len(t) and -(p0 + np.nanmax(trace["dp"])) <= pump[0] * (1 + TOLERANCE):
+            out.append("pump's low limit (P_pump_min)")
+        return out
     if "omega" in trace and np.nanmin(trace["omega"]) < master.OMEGA_GUARD:
         out.append("speed guard")
     g = trace["g"]
@@ -294,7 +319,8 @@ def limited_by(result) -> str:
     """The failed criteria of a failing test, and what was active in it."""
     failed = [k for k, ok in result["criteria"].items() if not ok]
     if result.get("stalled"):
-        failed.append("stall")
+        msg = result.get("stop_message", "")
+        failed.append(f"stall: {msg[:160]}" if msg else "stall")
     active = ", ".join(result["limits"]) or "no limit active: the response is too slow"
     return f"{', '.join(failed)} ({active})"
 
@@ -318,11 +344,15 @@ def ffr_specs(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()
     if unit == "vshp":
         return (master.Spec("vshp", support="ffr", ffr=capacity, **common),
                 master.Spec("vshp", support="none", **common))
+    if unit == master.FIXED_PUMP:
+        common.update(turbine_model=1, plant=())
     return master.Spec(unit, ffr=capacity, **common), master.Spec(unit, **common)
 
 
 def ffr_grid(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()) -> dict:
     spec, ref_spec = ffr_specs(unit, turbine_model, T_a, capacity, system, p0, plant)
+    if unit == master.FIXED_PUMP:
+        return ffr_fixed_pump(ref_spec, capacity)
     r, ref = master.run(spec), _reference_run(ref_spec)
     d, f_n = r.data, spec.grid_system().f_n
     dp = d["P_inj"] - ref.data["P_inj"]
@@ -331,7 +361,19 @@ def ffr_grid(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=())
         verdict["pass"] = False
     trace = {"t": d["t"], "dp": dp, "omega": d["omega"], "g": d["g"], "h": d["h"],
              "x_st": d["x_st"], "f_coi_hz": d["f_coi"] * f_n}
-    return {"trace": trace, "stalled": r.stalled, **verdict}
+    return {"trace": trace, "stalled": r.stalled, "stop_message": r.stop_message, **verdict}
+
+
+def ffr_fixed_pump(spec, capacity) -> dict:
+    """The fixed-speed pump's FFR in the grid: it has no reserve mode, so its one trip
+    run is both runs of the test; the delivered power is its injection's change from
+    the start of that run (a constant load: zero)."""
+    r = _reference_run(spec)
+    d, f_n = r.data, spec.grid_system().f_n
+    dp = d["P_inj"] - d["P_inj"][0]
+    verdict = check_ffr(d["t"], d["f_bus8"] * f_n, dp, capacity, d["f_coi"] * f_n)
+    trace = {"t": d["t"], "dp": dp, "f_coi_hz": d["f_coi"] * f_n}
+    return {"trace": trace, "stalled": False, **verdict}
 
 
 PRODUCTS = ("FFR", "FCR-D")
@@ -366,7 +408,10 @@ def ffr_rig(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()) 
 
     if unit == "vshp":
         conv = master.converter_setup("ffr", T_a, capacity)[0]
-        trace, stalled = rig_vshp(turbine_model, T_a, conv, frequency, FFR_T_END, p0, plant)
+        trace, stop = rig_vshp(turbine_model, T_a, conv, frequency, FFR_T_END, p0, plant)
+        stalled = stop is not None
+    elif unit == master.FIXED_PUMP:
+        return ffr_grid(unit, turbine_model, T_a, capacity, system, p0, plant)
     else:
         trace, stalled = ffr_b0_rig(capacity, p0, t_ref, f_ref), False
     verdict = check_ffr(trace["t"], np.interp(trace["t"], t_ref, f_ref) * f_n, trace["dp"],
@@ -387,32 +432,45 @@ def ffr_b0_rig(capacity, p0, t_ref, f_ref) -> dict:
     return {"t": t, "dp": p_m - p0, "g": g, "omega": np.interp(t, t_ref, f_ref)}
 
 
-def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False):
+def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False, p0=master.P0,
+             pump=None):
     """c -> (passed, summary) of one product test at capacity c (FFR: in the grid, or
-    with `rig` on the rig)."""
+    with `rig` on the rig), the unit dispatched at `p0`; `pump` the pumping unit's
+    (P_pump_min, P_pump_max)."""
     def trial(c):
         if product == "FCR-D":
-            r = fcrd_vshp(turbine_model, T_a, c, plant=plant) if unit == "vshp" else fcrd_b0(c)
+            r = (fcrd_vshp(turbine_model, T_a, c, p0=p0, plant=plant) if unit == "vshp" else
+                 fcrd_fixed_pump(c) if unit == master.FIXED_PUMP else fcrd_b0(c))
             t_demand = T_STEP
         else:
-            r = (ffr_rig if rig else ffr_grid)(unit, turbine_model, T_a, c, system, plant=plant)
+            r = (ffr_rig if rig else ffr_grid)(unit, turbine_model, T_a, c, system, p0=p0,
+                                               plant=plant)
             t_demand = r["t_crossing_s"] or 0.0
-        r["limits"] = active_limits(r["trace"], c, master.P0, t_demand)
+        r["limits"] = (["a constant load: its power does not follow the frequency"]
+                       if unit == master.FIXED_PUMP else
+                       active_limits(r["trace"], c, p0, t_demand, pump))
         return r["pass"], {**_summary(r), "trace": _thin(r["trace"])}
     return trial
 
 
 def search_row(args) -> dict:
-    """The capacity search of one (system, product, unit, model, T_a, speed case)."""
-    system, product, unit, turbine_model, T_a, speed_reference, h_0 = args
+    """The capacity search of one (system, product, unit, model, T_a, speed case[, p0,
+    operating_mode]): the dispatch defaults to the study's P0, generating."""
+    system, product, unit, turbine_model, T_a, speed_reference, h_0 = args[:7]
+    p0, mode = (tuple(args[7:]) + (master.P0, 1)[len(args[7:]):])[:2]
     plant = master.speed_plant(speed_reference, h_0)
+    pump = None
+    if mode == master.PUMPING and unit == "vshp":
+        plant += master.PUMP_PLANT
+        pump = pump_limits(T_a, p0, plant)
     guess = None
-    if product == "FFR":
+    if product == "FFR" and unit != master.FIXED_PUMP:
         # The rig's capacity first; the grid search then starts there.
-        rig = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant, True))
+        rig = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant, True,
+                                       p0, pump))
         guess = rig["capacity_pu"]
-    res = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant),
-                          guess=guess)
+    res = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant,
+                                   p0=p0, pump=pump), guess=guess)
     if not res["bounded"]:
         limit = f"not reached: the unit passes at the search's top, {C_MAX:g} pu"
     else:
@@ -421,9 +479,13 @@ def search_row(args) -> dict:
     trace = None if at is None else at[1].pop("trace")
     if res.get("failing"):
         res["failing"] = _summary(res["failing"])
-    return {"trace": trace,"system": system, "product": product, "unit": unit,
-            "turbine": master.TURBINE_MODELS[turbine_model] if unit == "vshp" else "HYGOV",
-            "T_a": T_a, "p0": master.P0, "speed_reference": speed_reference, "h_0": h_0,
+    return {"trace": trace, "system": system, "product": product, "unit": unit,
+            "turbine": (master.TURBINE_MODELS[turbine_model] if unit == "vshp" else
+                        "HYGOV" if unit == "B0" else None),
+            "T_a": T_a, "p0": p0, "operating_mode": mode,
+            "P_pump_min": None if pump is None else pump[0],
+            "P_pump_max": None if pump is None else pump[1],
+            "speed_reference": speed_reference, "h_0": h_0,
             "capacity_mw": res["capacity_pu"] * S_H_MW,
             "pass_at_capacity": res["pass_at_capacity"], "fail_above": res["fail_above"],
             "limited_by": limit, "trials": len(res["trials"]),
@@ -432,6 +494,18 @@ def search_row(args) -> dict:
 
 
 S_H_MW = 100.0
+
+
+def pump_limits(T_a, p0, plant) -> tuple[float, float]:
+    """The pumping unit's (P_pump_min, P_pump_max): VSHP's outputs at its start."""
+    from .unit import PUMP_LIMITS, UnitConfig
+    from ..fmu import CoSimulation
+
+    cfg = UnitConfig()
+    with CoSimulation(cfg.vshp_fmu, {"T_a": T_a, **dict(plant)}, {"P_g": p0},
+                      tolerance=cfg.tolerance, name="vshp_limits") as fmu:
+        lo, hi = map(float, fmu.get(PUMP_LIMITS))
+    return lo, hi
 
 
 def search_cases(system) -> list[tuple]:

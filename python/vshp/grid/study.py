@@ -207,11 +207,13 @@ def write_summary(out, results, h_eff):
 
 
 def update_summary(out, rows):
-    """summary.json holds every system's runs: `rows` replace those of their systems."""
+    """summary.json holds every system's runs and every study's (a row's `study`, by
+    default the main one; the pumping study's rows say `pumping`): `rows` replace
+    those of their systems in their study."""
     path = pathlib.Path(out) / "summary.json"
-    systems = {r["system"] for r in rows}
+    systems = {(r["system"], r.get("study", "main")) for r in rows}
     old = json.loads(path.read_text()) if path.is_file() else []
-    kept = [r for r in old if r.get("system", "ieee14") not in systems]
+    kept = [r for r in old if (r.get("system", "ieee14"), r.get("study", "main")) not in systems]
     path.write_text(json.dumps(kept + rows, indent=1))
 
 

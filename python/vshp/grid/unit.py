@@ -31,6 +31,9 @@ CONVERTER_FMU = fmu_path("Generator", check=False)
 # What the master records from each FMU after every step.
 CONVERTER_OUTPUTS = ["P_g", "P_e", "P_star", "P_lim"]
 PLANT_OUTPUTS = ["omega", "P_m", "g", "q", "h", "x_st", "P_avail"]
+# Pump mode (VSHP's operating_mode 2): the absorbed power's bounds at the zone's speed
+# limits, VSHP's outputs into the converter's inputs of the same names.
+PUMP_LIMITS = ["P_pump_min", "P_pump_max"]
 
 
 @dataclass
@@ -68,10 +71,13 @@ class Unit:
         self.plant = CoSimulation(cfg.vshp_fmu, {"turbine_model": cfg.turbine_model, **cfg.plant},
                                   {"P_g": cfg.p0, "omega_ref": cfg.omega_ref},
                                   tolerance=cfg.tolerance, name="vshp")
+        self.pumping = int(cfg.plant.get("operating_mode", 1)) == 2
         try:
             omega0 = float(self.plant.get(["omega"])[0])
-            self.converter = CoSimulation(cfg.converter_fmu, dict(cfg.converter),
-                                          {"f_grid": f0, "P_ref": cfg.p0, "omega": omega0},
+            start = {"f_grid": f0, "P_ref": cfg.p0, "omega": omega0}
+            if self.pumping:
+                start.update(self.pump_limits())
+            self.converter = CoSimulation(cfg.converter_fmu, dict(cfg.converter), start,
                                           tolerance=cfg.tolerance, name="converter")
         except BaseException:
             self.plant.close()
@@ -94,6 +100,10 @@ class Unit:
         out = dict(zip(CONVERTER_OUTPUTS, self.converter.get(CONVERTER_OUTPUTS)))
         out.update(zip(PLANT_OUTPUTS, self.plant.get(PLANT_OUTPUTS)))
         return {k: float(v) for k, v in out.items()}
+
+    def pump_limits(self) -> dict:
+        """VSHP's P_pump_min and P_pump_max now (pump mode)."""
+        return {k: float(v) for k, v in zip(PUMP_LIMITS, self.plant.get(PUMP_LIMITS))}
 
     def power_command(self) -> float:
         """P_e now: the power the converter delivers to the grid."""
@@ -125,6 +135,8 @@ class Unit:
         if self.cfg.capability:
             p_avail, p_m = self.plant.get(["P_avail", "P_m"])
             inputs.update(P_avail=float(p_avail), P_turbine=float(p_m))
+        if self.pumping:
+            inputs.update(self.pump_limits())
         conv.set(inputs)
         conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
         return self._do_step(conv, "converter", t, dt)

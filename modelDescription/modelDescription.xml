@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{04faada8-bf28-907e-dad9-61186af9c90c}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="6">
+<fmiModelDescription fmiVersion="2.0" modelName="VSHP" guid="{4ca52310-8aa3-8ffa-3706-a0d051416060}" description="Variable speed hydropower plant: waterway (headrace tunnel, surge tank, penstock), turbine (Euler, IEEE, Hygov or linearised), PID governor with guide vane servo, and optionally the shaft; for coupling with generator and converter models" generationTool="vshp 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="9">
   <ModelExchange modelIdentifier="VSHP" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VSHP" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -413,7 +413,43 @@
     <ScalarVariable name="R_p" valueReference="120" description="Permanent droop of the governor (pu speed per pu opening): e = omega_ref - omega - R_p*(g_ref - g_0), g_0 the initial equilibrium&apos;s opening; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="0.2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="P_avail" valueReference="121" description="Largest steady mechanical power at the present speed and reservoir head with g &lt;= g_max (pu of P_R)" causality="output" initial="calculated">
+    <ScalarVariable name="P_avail" valueReference="121" description="Largest steady mechanical power at the present speed and reservoir head with g &lt;= g_max (pu of P_R); 0 in pump mode" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="operating_mode" valueReference="122" description="Operating mode: 1 generating, 2 pumping (the converter sets the absorbed power -P_g; the governor is off)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="h_so" valueReference="123" description="Pump shut-off head at omega = 1 (pu of H_R): h_pump = h_so*omega^2 - c_p*q_p*|q_p|" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="10.0" start="1.34"/>
+    </ScalarVariable>
+    <ScalarVariable name="c_p" valueReference="124" description="Pump head-flow coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="0.736"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi_b" valueReference="125" description="Pump best-efficiency flow ratio q_p/omega" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.001" max="10.0" start="0.65"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_pmax" valueReference="126" description="Pump best efficiency: eta_p = eta_pmax*(1 - k_eta*(phi/phi_b - 1)^2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="1.0" start="0.92"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_eta" valueReference="127" description="Curvature of the pump&apos;s efficiency in phi/phi_b" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="100.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi_lo" valueReference="128" description="Lower limit of the pump&apos;s zone in phi/phi_b (below it: the unstable part-load saddle)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="0.75"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi_hi" valueReference="129" description="Upper limit of the pump&apos;s zone in phi/phi_b (above it: cavitation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_pump_rated" valueReference="130" description="Motor rating in pump mode: the largest absorbed power -P_g (pu of P_R)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.001" max="10.0" start="1.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="g_pump" valueReference="131" description="Guide vane opening while pumping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_pump_min" valueReference="132" description="Smallest steady absorbed power in pump mode at the present reservoir head: at phi/phi_b = phi_lo (pu of P_R); 0 when generating" causality="output" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_pump_max" valueReference="133" description="Largest steady absorbed power in pump mode at the present reservoir head: at phi/phi_b = phi_hi, at most P_pump_rated (pu of P_R); 0 when generating" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>
@@ -442,6 +478,8 @@
       <Unknown index="117" dependencies="43"/>
       <Unknown index="118" dependencies="44" dependenciesKind="fixed"/>
       <Unknown index="122" dependencies="45 46"/>
+      <Unknown index="133" dependencies=""/>
+      <Unknown index="134" dependencies=""/>
     </Outputs>
     <Derivatives>
       <Unknown index="87" dependencies="43 46 56 57 61 68 70 71 73 75 77 79 81 83 85"/>
@@ -474,30 +512,30 @@
       <Unknown index="40" dependencies="14 15"/>
       <Unknown index="41" dependencies="9 10 12 13 24 25 26"/>
       <Unknown index="42" dependencies="24 25 26"/>
-      <Unknown index="46" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="47" dependencies="1 3 7 8 9 10 11 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="48" dependencies="43"/>
-      <Unknown index="49" dependencies="9 10 12 13 24 25 26 43"/>
-      <Unknown index="50" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="51" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="52" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="53" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="54" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="55" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="56" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="57" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="58" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="59" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="60" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="61" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="62" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 32 37 38 43 44 45 112 113 114 115 121"/>
-      <Unknown index="63" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="64" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="65" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="66" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="67" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
-      <Unknown index="68" dependencies="1 2 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
-      <Unknown index="69" dependencies="1 2 3 5 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114"/>
+      <Unknown index="46" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115 124 125 126 127 128"/>
+      <Unknown index="47" dependencies="1 3 7 8 9 10 11 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115 124 125 126 127 128"/>
+      <Unknown index="48" dependencies="3 7 8 9 10 16 20 24 25 26 43 45 112 123 124 125 126 127 128"/>
+      <Unknown index="49" dependencies="3 7 8 9 10 12 13 16 20 24 25 26 43 45 112 123 124 125 126 127 128"/>
+      <Unknown index="50" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115 123 124 125 126 127 128"/>
+      <Unknown index="51" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="52" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="53" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="54" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="55" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="56" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="57" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="58" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="59" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="60" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="61" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115 123 132"/>
+      <Unknown index="62" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 32 37 38 43 44 45 112 113 114 115 121 123 132"/>
+      <Unknown index="63" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115 123 132"/>
+      <Unknown index="64" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="65" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="66" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115 123 132"/>
+      <Unknown index="67" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 37 38 43 44 45 112 113 114 115 124 125 126 127 128"/>
+      <Unknown index="68" dependencies="1 2 3 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
+      <Unknown index="69" dependencies="1 2 3 5 7 8 9 10 16 20 21 22 23 24 25 26 27 43 44 45 112 113 114 123 124 125 126 127 128"/>
       <Unknown index="70" dependencies=""/>
       <Unknown index="71" dependencies=""/>
       <Unknown index="72" dependencies=""/>
@@ -518,8 +556,8 @@
       <Unknown index="87" dependencies=""/>
       <Unknown index="88" dependencies=""/>
       <Unknown index="89" dependencies=""/>
-      <Unknown index="90" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 32 35 36 37 38 43 44 45 112 113 114 115 121"/>
-      <Unknown index="91" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 32 33 37 38 43 44 45 112 113 114 115 121"/>
+      <Unknown index="90" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 32 35 36 37 38 43 44 45 112 113 114 115 121 123"/>
+      <Unknown index="91" dependencies="1 3 7 8 9 10 16 20 24 25 26 27 32 33 37 38 43 44 45 112 113 114 115 121 123"/>
       <Unknown index="92" dependencies=""/>
       <Unknown index="93" dependencies=""/>
       <Unknown index="94" dependencies=""/>
@@ -540,9 +578,11 @@
       <Unknown index="109" dependencies=""/>
       <Unknown index="110" dependencies=""/>
       <Unknown index="111" dependencies=""/>
-      <Unknown index="117" dependencies="1 7 8 9 10 16 20 24 25 26 27 37 38 43 112 114 115"/>
-      <Unknown index="118" dependencies="1 7 8 9 10 16 20 24 25 26 27 37 38 43 44 112 113 114 115"/>
-      <Unknown index="122" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115"/>
+      <Unknown index="117" dependencies="1 7 8 9 10 16 20 24 25 26 27 37 38 43 112 114 115 123 124 125 126"/>
+      <Unknown index="118" dependencies="1 7 8 9 10 16 20 24 25 26 27 37 38 43 44 112 113 114 115 123"/>
+      <Unknown index="122" dependencies="1 3 7 8 9 10 16 20 21 22 23 24 25 26 27 37 38 43 44 45 112 113 114 115 123"/>
+      <Unknown index="133" dependencies="7 8 9 10 16 20 24 25 26 112 123 124 125 126 127 128 129"/>
+      <Unknown index="134" dependencies="7 8 9 10 16 20 24 25 26 112 123 124 125 126 127 128 130 131"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

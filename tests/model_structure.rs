@@ -52,6 +52,30 @@ fn samples() -> Vec<Sample> {
             }
         }
     }
+    // Pump mode: every penstock and shaft, both interfaces (the turbine
+    // model and the governor's settings do not enter it), at a head where
+    // the motor's rating bounds the zone (1.0) and one where it does not.
+    for (penstock, order) in [(1, 1), (2, 1), (3, 2)] {
+        for shaft in 1..=2 {
+            for me in [false, true] {
+                for (h_0, p_g, omega) in [(1.0, -0.9, 1.0), (0.8, -0.7, 0.9)] {
+                    let values = [
+                        (Var::operating_mode, 2.0),
+                        (Var::penstock_model, f64::from(penstock)),
+                        (Var::tanh_order, f64::from(order)),
+                        (Var::shaft_model, f64::from(shaft)),
+                        (Var::h_0, h_0),
+                        (Var::P_g, p_g),
+                        (Var::omega_shaft, omega),
+                    ];
+                    out.push(Sample {
+                        values: values.iter().map(|(v, x)| (*v as u32, *x)).collect(),
+                        model_exchange: me,
+                    });
+                }
+            }
+        }
+    }
     out
 }
 

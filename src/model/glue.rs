@@ -97,7 +97,7 @@ impl Hydro {
         })
     }
 
-    /// omega_best, omega_set or P_avail (`v`): its value, its directional
+    /// omega_best, omega_set, P_avail, P_pump_min or P_pump_max (`v`): its value, its directional
     /// derivative along the state change `dx` and input change `du`, and its
     /// time derivative.
     pub(super) fn extra_output(
@@ -131,6 +131,9 @@ impl Hydro {
                 };
                 [sim.P_avail(), slope * d_omega, slope * rate]
             }
+            // Functions of the parameters alone (h_0 among them).
+            Var::P_pump_min => [sim.pump_limits().0, 0.0, 0.0],
+            Var::P_pump_max => [sim.pump_limits().1, 0.0, 0.0],
             _ => {
                 let (w, rate) = sim.omega_set();
                 let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;

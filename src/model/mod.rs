@@ -17,10 +17,12 @@ pub use fmi2_export::vardef;
 pub use vshp_variables as variables;
 
 use crate::plant::governor;
+use crate::plant::pump::PUMP_MEANINGS;
 use crate::plant::simulator::OUTPUT_RATE_STEP;
 use crate::plant::system::{uses_waterway, FLOW, NX_MAX};
 use crate::plant::{
-    Inputs, Outputs, PenstockModel, ShaftModel, Simulator, SpeedReference, TurbineModel,
+    Inputs, OperatingMode, Outputs, PenstockModel, ShaftModel, Simulator, SpeedReference,
+    TurbineModel,
 };
 use fmi2_export::model::{FmuModel, Phase, StepStatus};
 use values::{
@@ -30,7 +32,7 @@ use values::{
 use variables::{Var, VARIABLES};
 
 const _: () = assert!(variables::TANH_ORDER_MAX == crate::plant::TANH_ORDER_MAX);
-const _: () = assert!(variables::EVENT_INDICATORS == governor::GUARDS);
+const _: () = assert!(variables::EVENT_INDICATORS == crate::plant::simulator::SWITCHING_FUNCTIONS);
 // The derivative variables follow the plant's state vector one to one.
 const _: () = assert!(
     Var::der_x_pd_18 as usize + 1 - Var::der_omega as usize == crate::plant::system::NX_MAX
@@ -81,8 +83,9 @@ impl FmuModel for Hydro {
     const STATE_MAGIC: [u8; 8] = *b"VSHPSTAT";
     /// 2: the model bytes may carry more of the model's state; 3: the
     /// parameters opening_qs and rk4_step, and a wave history read by another
-    /// interpolation; 4: the parameter R_p and the droop's load reference g_0.
-    const STATE_VERSION: u32 = 4;
+    /// interpolation; 4: the parameter R_p and the droop's load reference g_0;
+    /// 5: pump mode's parameters.
+    const STATE_VERSION: u32 = 5;
 
     fn new() -> Self {
         let mut values = Values([0.0; N]);
@@ -191,6 +194,19 @@ impl FmuModel for Hydro {
         self.ramps.anchor = [self.start_time; 3];
         let sim = self.start()?;
         let s = sim.ode.s;
+        if sim.ode.pumping() {
+            let a = sim.algebraics();
+            let (lo, hi) = sim.pump_limits();
+            log(&format!(
+                "pump mode: equilibrium at P_g = {}, omega = {}: q_p = {}, h = {}, eta_p = {}; \
+                 steady absorbed power at h_0 = {} within [P_pump_min, P_pump_max] = [{lo}, {hi}]",
+                sim.ode.inputs.P_g, a.omega, -a.q, a.h, a.eta_h, sim.ode.p.h_0
+            ));
+            self.sim = Some(sim);
+            self.push_inputs();
+            self.cache = None;
+            return Ok(());
+        }
         if s.shaft == ShaftModel::External && sim.ode.p.governor.T_d == 0.0 {
             log("external shaft with T_d = 0: the governor's derivative term is off (set T_d > 0 to filter the measured speed)");
         }
@@ -221,22 +237,30 @@ impl FmuModel for Hydro {
 
     fn initialization_warnings(&self) -> Vec<String> {
         let s = self.values.structure(self.tolerance);
-        s.unused_parameters()
-            .into_iter()
-            .filter_map(|(name, why)| {
-                let vr = VARIABLES.iter().position(|d| d.name == name)?;
-                self.set_by_host[vr].then(|| {
-                    format!(
-                        "{name} = {} was set but has no effect with turbine_model = {}, \
-                         penstock_model = {}, shaft_model = {}: {why}",
-                        self.values.0[vr],
-                        self.v(Var::turbine_model),
-                        self.v(Var::penstock_model),
-                        self.v(Var::shaft_model)
-                    )
-                })
+        let pumping = s.mode == OperatingMode::Pumping;
+        let mut warnings = Vec::new();
+        if pumping && self.set_by_host[Var::omega_ref as usize] {
+            warnings.push(format!(
+                "omega_ref = {} was set but has no effect with operating_mode = 2: in pump mode the \
+                 converter sets the absorbed power and the speed settles where the pump absorbs it",
+                self.v(Var::omega_ref)
+            ));
+        }
+        let mode = if pumping { ", operating_mode = 2" } else { "" };
+        warnings.extend(s.unused_parameters().into_iter().filter_map(|(name, why)| {
+            let vr = VARIABLES.iter().position(|d| d.name == name)?;
+            self.set_by_host[vr].then(|| {
+                format!(
+                    "{name} = {} was set but has no effect with turbine_model = {}, \
+                         penstock_model = {}, shaft_model = {}{mode}: {why}",
+                    self.values.0[vr],
+                    self.v(Var::turbine_model),
+                    self.v(Var::penstock_model),
+                    self.v(Var::shaft_model)
+                )
             })
-            .collect()
+        }));
+        warnings
     }
 
     fn do_step(
@@ -271,7 +295,9 @@ impl FmuModel for Hydro {
     fn prepare_model_exchange(&mut self, log: &mut dyn FnMut(&str)) -> Result<(), String> {
         self.model_exchange = true;
         let s = self.values.structure(self.tolerance);
-        if s.speed_reference == SpeedReference::BestEfficiency {
+        if s.speed_reference == SpeedReference::BestEfficiency
+            && s.mode == OperatingMode::Generating
+        {
             return Err(
                 "Model Exchange needs speed_reference = 1 (the input omega_ref): \
                         the best-efficiency reference of speed_reference = 2 is advanced \
@@ -353,9 +379,13 @@ impl FmuModel for Hydro {
 
     fn event_indicator_meaning(&self, k: usize) -> Option<String> {
         let sim = self.sim.as_ref()?;
-        governor::meanings(sim.ode.windup)
-            .get(k)
-            .map(|m| m.to_string())
+        let pump = k.checked_sub(governor::GUARDS);
+        match pump {
+            None => governor::meanings(sim.ode.windup)
+                .get(k)
+                .map(|m| m.to_string()),
+            Some(j) => PUMP_MEANINGS.get(j).map(|m| m.to_string()),
+        }
     }
 
     fn update_discrete_states(&mut self) -> Result<(), String> {
@@ -400,7 +430,7 @@ impl FmuModel for Hydro {
             omega_shaft: du[2],
         };
         let (a, f) = sim.tangent(&dx, du);
-        let o = Outputs::new(&sim.ode.p, &a);
+        let o = Outputs::new(&sim.ode.p, sim.ode.s.mode, &a);
         for (&vr, o_i) in unknowns.iter().zip(out.iter_mut()) {
             let v = var(vr);
             *o_i = if is_extra_output(v) {

@@ -6,8 +6,8 @@ use super::{vardef, N};
 use crate::numerics::dual::Real;
 use crate::plant::governor::GovernorParams;
 use crate::plant::{
-    Inputs, Outputs, Parameters, PenstockModel, ShaftModel, SolverChoice, SpeedReference,
-    Structure, TurbineModel,
+    Inputs, OperatingMode, Outputs, Parameters, PenstockModel, PumpParams, ShaftModel,
+    SolverChoice, SpeedReference, Structure, TurbineModel,
 };
 
 /// Input derivatives set by fmi2SetRealInputDerivatives: input i is
@@ -46,7 +46,10 @@ pub(super) fn is_state_or_derivative(v: Var) -> bool {
 /// Outputs outside the plant's `Outputs`: the speed reference's, and the
 /// available power (searched over steady states, not read off the state).
 pub(super) fn is_extra_output(v: Var) -> bool {
-    matches!(v, Var::omega_best | Var::omega_set | Var::P_avail)
+    matches!(
+        v,
+        Var::omega_best | Var::omega_set | Var::P_avail | Var::P_pump_min | Var::P_pump_max
+    )
 }
 
 /// The value of output `v` in `o`.
@@ -122,6 +125,17 @@ impl Values {
             omega_best_min: self.v(Var::omega_best_min),
             omega_best_max: self.v(Var::omega_best_max),
             omega_ref_rate: self.v(Var::omega_ref_rate),
+            pump: PumpParams {
+                h_so: self.v(Var::h_so),
+                c_p: self.v(Var::c_p),
+                phi_b: self.v(Var::phi_b),
+                eta_pmax: self.v(Var::eta_pmax),
+                k_eta: self.v(Var::k_eta),
+                phi_lo: self.v(Var::phi_lo),
+                phi_hi: self.v(Var::phi_hi),
+                P_rated: self.v(Var::P_pump_rated),
+                g_pump: self.v(Var::g_pump),
+            },
         }
     }
 
@@ -142,8 +156,15 @@ impl Values {
     pub(super) fn structure(&self, tolerance: f64) -> Structure {
         // Codes are range-checked by the layer against the table.
         let code = |v: Var| self.v(v) as i32;
+        let mode = match code(Var::operating_mode) {
+            1 => OperatingMode::Generating,
+            _ => OperatingMode::Pumping,
+        };
         Structure {
+            mode,
+            // The pump runs on the Euler turbine's waterway and flow state.
             turbine: match code(Var::turbine_model) {
+                _ if mode == OperatingMode::Pumping => TurbineModel::Euler,
                 1 => TurbineModel::Euler,
                 2 => TurbineModel::Ieee,
                 3 => TurbineModel::Hygov,

@@ -43,8 +43,18 @@ pub struct SteadyPoint<R = f64> {
 pub fn steady_point<R: Real>(ode: &PlantOde, g: R, omega: R) -> SteadyPoint<R> {
     let p = &ode.p;
     // Tunnel and penstock friction in series; the throttle carries no flow.
-    let F = p.f_p1 + p.f_p2;
+    let F = p.waterway_friction();
     let (r, m) = (p.r(), p.m());
+    if ode.pumping() {
+        let q_p = p.pump.steady_flow(omega, p.h_0, F);
+        let pump = p.pump.point(omega, q_p, p.pump_base());
+        return SteadyPoint {
+            P_m: -pump.P_p,
+            q: -q_p,
+            flow_state: q_p,
+            eta_h: pump.eta_p,
+        };
+    }
     match ode.s.turbine {
         TurbineModel::Euler => {
             let kappa = g / r;
@@ -189,10 +199,63 @@ pub fn opening(ode: &PlantOde) -> Result<f64, String> {
     }
 }
 
-/// Fills the state vector at rest at opening g0, and returns the waves
-/// [W+, W-] of the steady travelling wave.
-pub fn fill_state(ode: &PlantOde, g0: f64, x: &mut [f64]) -> [f64; 2] {
-    let omega = operating_speed(ode);
+/// The pump's steady speed (docs/model.md §16): where the steady absorbed
+/// power is the converter's -P_g (internal shaft), or the generator's speed
+/// (external shaft); refused outside the zone with the feasible range.
+pub fn pump_speed(ode: &PlantOde) -> Result<f64, String> {
+    let p = &ode.p;
+    let pump = &p.pump;
+    let (F, base) = (p.waterway_friction(), p.pump_base());
+    let range = p
+        .pump_range()
+        .ok_or("the pump's zone is not reachable with these parameters")?;
+    let feasible = format!(
+        "at h_0 = {} the pump holds an absorbed power in [P_pump_min, P_pump_max] = [{}, {}] \
+         (P_g in [{}, {}]; speeds [{}, {}] at phi/phi_b in [phi_lo, phi_hi] = [{}, {}], rating P_pump_rated = {})",
+        p.h_0,
+        range.P_min,
+        range.P_max,
+        -range.P_max,
+        -range.P_min,
+        range.omega_lo,
+        range.omega_hi,
+        pump.phi_lo,
+        pump.phi_hi,
+        pump.P_rated
+    );
+    if ode.s.shaft == ShaftModel::External {
+        let omega = ode.inputs.omega_shaft;
+        let P: f64 = pump.steady_power(omega, p.h_0, F, base);
+        let q_p: f64 = pump.steady_flow(omega, p.h_0, F);
+        let ratio = pump.flow_ratio(omega, q_p);
+        if q_p <= 0.0 || !(pump.phi_lo..=pump.phi_hi).contains(&ratio) || P > pump.P_rated {
+            return Err(format!(
+                "omega_shaft = {omega} puts the pump outside its zone (phi/phi_b = {ratio}, absorbed power {P}): {feasible}"
+            ));
+        }
+        return Ok(omega);
+    }
+    let P_g = ode.inputs.P_g;
+    let p_e = -P_g;
+    if !(range.P_min..=range.P_max).contains(&p_e) {
+        return Err(format!(
+            "P_g = {P_g} asks the pump to absorb {p_e} pu, outside its steady range: {feasible}"
+        ));
+    }
+    let omega_hi = range.omega_hi.min(p.omega_max);
+    brent(
+        |w| pump.steady_power(w, p.h_0, F, base) - p_e,
+        range.omega_lo,
+        omega_hi,
+        0.0,
+        200,
+    )
+    .ok_or_else(|| format!("no converged pump equilibrium for P_g = {P_g}: {feasible}"))
+}
+
+/// Fills the state vector at rest at opening g0 and speed omega, and returns
+/// the waves [W+, W-] of the steady travelling wave.
+pub fn fill_state(ode: &PlantOde, g0: f64, omega: f64, x: &mut [f64]) -> [f64; 2] {
     let sp = steady_point(ode, g0, omega);
     x.fill(0.0);
     x[OMEGA] = omega;

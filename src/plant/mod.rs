@@ -9,12 +9,14 @@ pub mod best_speed;
 pub mod equilibrium;
 pub mod governor;
 pub mod penstock;
+pub mod pump;
 pub mod shaft;
 pub mod simulator;
 pub mod system;
 pub mod turbine;
 pub mod waterway;
 
+pub use pump::{OperatingMode, PumpParams};
 pub use simulator::{Simulator, StepError};
 pub use system::{Outputs, PlantOde};
 
@@ -54,6 +56,8 @@ pub struct Parameters {
     pub omega_best_max: f64,
     /// Rate limit of the best-efficiency speed reference (pu/s).
     pub omega_ref_rate: f64,
+    /// The machine as a pump (docs/model.md §16).
+    pub pump: PumpParams,
 }
 
 impl Default for Parameters {
@@ -90,6 +94,7 @@ impl Default for Parameters {
             omega_best_min: 0.8,
             omega_best_max: 1.2,
             omega_ref_rate: 0.01,
+            pump: PumpParams::default(),
         }
     }
 }
@@ -128,6 +133,21 @@ impl Parameters {
     /// converts q*h (plant base) to pu of P_R when divided by P_R.
     pub fn P_hyd_base(&self) -> f64 {
         self.rho * self.g_grav * self.Q_R * self.H_R
+    }
+    /// q*h in plant base to pu of P_R: Q_R*H_R/(eta_R*Q_Rt*H_Rt).
+    pub fn pump_base(&self) -> f64 {
+        self.Q_R * self.H_R / (self.eta_R() * self.Q_Rt * self.H_Rt)
+    }
+    /// Friction of tunnel and penstock in series, the steady loss of a
+    /// flow through the waterway (the throttle carries none).
+    pub fn waterway_friction(&self) -> f64 {
+        self.f_p1 + self.f_p2
+    }
+    /// The steady range of absorbed power while pumping at the present
+    /// reservoir head (docs/model.md §16).
+    pub fn pump_range(&self) -> Option<pump::PumpRange> {
+        self.pump
+            .range(self.h_0, self.waterway_friction(), self.pump_base())
     }
 }
 
@@ -175,6 +195,9 @@ pub enum SpeedReference {
 /// only the `Physics` the simulator derives from them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Structure {
+    /// With `Pumping`, `turbine` is `Euler`: the pump uses its waterway,
+    /// its flow state and its equilibrium's state layout.
+    pub mode: OperatingMode,
     pub turbine: TurbineModel,
     pub penstock: PenstockModel,
     pub shaft: ShaftModel,
@@ -195,6 +218,7 @@ pub struct Structure {
 /// the integrator's settings (`Structure::physics`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Physics {
+    pub mode: OperatingMode,
     pub turbine: TurbineModel,
     pub penstock: PenstockModel,
     pub shaft: ShaftModel,
@@ -207,6 +231,7 @@ pub struct Physics {
 impl Default for Structure {
     fn default() -> Self {
         Structure {
+            mode: OperatingMode::Generating,
             turbine: TurbineModel::Euler,
             penstock: PenstockModel::TravellingWave,
             shaft: ShaftModel::Internal,
@@ -227,6 +252,56 @@ impl Structure {
         let mut add = |names: &[&'static str], why: &'static str| {
             unused.extend(names.iter().map(|&n| (n, why)));
         };
+        if self.mode == OperatingMode::Generating {
+            add(
+                &[
+                    "h_so",
+                    "c_p",
+                    "phi_b",
+                    "eta_pmax",
+                    "k_eta",
+                    "phi_lo",
+                    "phi_hi",
+                    "P_pump_rated",
+                    "g_pump",
+                ],
+                "only pump mode (operating_mode = 2) uses it",
+            );
+        } else {
+            add(
+                &["turbine_model"],
+                "pump mode has its own machine characteristic on the waterway (h_so, c_p, ...)",
+            );
+            add(
+                &[
+                    "A_t",
+                    "q_nl",
+                    "D_t",
+                    "sigma",
+                    "opening_qs",
+                    "k_p",
+                    "k_i",
+                    "k_d",
+                    "T_G",
+                    "g_rate",
+                    "g_min",
+                    "g_max",
+                    "T_d",
+                    "R_p",
+                    "speed_reference",
+                    "omega_best_min",
+                    "omega_best_max",
+                ],
+                "in pump mode the converter sets the absorbed power and the governor is off \
+                 (guide vanes at g_pump)",
+            );
+            if self.speed_reference == SpeedReference::BestEfficiency {
+                add(
+                    &["omega_ref_rate"],
+                    "in pump mode the governor has no speed reference",
+                );
+            }
+        }
         let waterway = system::uses_waterway(self.turbine);
         if !waterway {
             add(
@@ -247,6 +322,8 @@ impl Structure {
         if self.turbine != TurbineModel::Euler {
             add(&["sigma", "T_wt"], "only the Euler turbine uses it");
         }
+        // Pump mode runs on the Euler turbine's waterway and flow state
+        // (`Structure::mode`), so what follows holds for it too.
         if matches!(self.turbine, TurbineModel::Euler | TurbineModel::Linearised) {
             add(
                 &["A_t", "q_nl", "D_t"],
@@ -386,7 +463,7 @@ impl Parameters {
             }
             let kappa_max = self.governor.g_max / self.r();
             let s1 = kappa_max * self.alpha_1R.sin();
-            if s1 > 1.0 {
+            if s.mode == OperatingMode::Generating && s1 > 1.0 {
                 return Err(InvalidParameter(format!(
                     "kappa_max*sin(alpha_1R) = {s1} exceeds 1 (kappa_max = g_max*Q_R/Q_Rt = {kappa_max}): \
                      lower g_max to at most {} or change alpha_1R, Q_R, Q_Rt",
@@ -394,7 +471,44 @@ impl Parameters {
                 )));
             }
         }
+        if s.mode == OperatingMode::Pumping {
+            self.validate_pump()?;
+        }
         self.governor.validate()
+    }
+
+    /// A pump zone that exists: ordered limits, a positive efficiency over
+    /// it, and a speed that reaches its lower limit at the present head.
+    fn validate_pump(&self) -> Result<(), InvalidParameter> {
+        let pu = &self.pump;
+        if pu.phi_lo >= pu.phi_hi {
+            return Err(InvalidParameter(format!(
+                "phi_lo = {} must be below phi_hi = {}",
+                pu.phi_lo, pu.phi_hi
+            )));
+        }
+        for (name, ratio) in [("phi_lo", pu.phi_lo), ("phi_hi", pu.phi_hi)] {
+            let eta = 1.0 - pu.k_eta * (ratio - 1.0) * (ratio - 1.0);
+            if eta <= 0.0 {
+                return Err(InvalidParameter(format!(
+                    "{name} = {ratio} is outside the efficiency parabola: \
+                     1 - k_eta*({name} - 1)^2 = {eta} with k_eta = {}; \
+                     the zone must keep a positive efficiency",
+                    pu.k_eta
+                )));
+            }
+        }
+        if self.pump_range().is_none() {
+            let F = self.waterway_friction();
+            return Err(InvalidParameter(format!(
+                "h_so = {} is too low for the zone: the steady flow ratio phi_lo = {} needs \
+                 h_so > (c_p + f_p1 + f_p2)*(phi_lo*phi_b)^2 = {}",
+                pu.h_so,
+                pu.phi_lo,
+                (pu.c_p + F) * (pu.phi_lo * pu.phi_b).powi(2)
+            )));
+        }
+        Ok(())
     }
 }
 #[cfg(test)]

@@ -6,8 +6,12 @@
 #![allow(non_snake_case)]
 
 use super::best_speed::{self, BestSpeed};
-use super::equilibrium::{fill_state, largest_power, largest_power_near, opening, steady_point};
+use super::equilibrium::{
+    fill_state, largest_power, largest_power_near, opening, operating_speed, pump_speed,
+    steady_point,
+};
 use super::governor::{Windup, GUARDS};
+use super::pump::PUMP_GUARDS;
 use super::system::{
     uses_orifice_flow, Algebraics, PlantOde, StopReason, FLOW, NX_MAX, Q_T_REVERSE,
 };
@@ -21,6 +25,9 @@ use crate::numerics::rk4::Rk4;
 use crate::numerics::stability::{jacobian, rk4_unstable_mode};
 use crate::numerics::{Integrator, OdeSystem, Outcome, StepBudget};
 use std::cell::Cell;
+
+/// The governor's switching functions and the pump's.
+pub const SWITCHING_FUNCTIONS: usize = GUARDS + PUMP_GUARDS;
 
 #[derive(Clone, Debug)]
 enum Solver {
@@ -81,6 +88,7 @@ impl Structure {
             penstock: self.penstock,
             shaft: self.shaft,
             speed_reference: self.speed_reference,
+            mode: self.mode,
             a_qs: self.quasi_static_opening(p),
         }
     }
@@ -149,17 +157,25 @@ impl Simulator {
             sim.ode.inputs.omega_ref = w;
             sim.ode.input_rates.omega_ref = 0.0;
         }
-        let omega0 = super::equilibrium::operating_speed(&sim.ode);
+        let omega0 = if sim.ode.pumping() {
+            pump_speed(&sim.ode)?
+        } else {
+            operating_speed(&sim.ode)
+        };
         let (lo, hi) = (sim.ode.p.omega_min, sim.ode.p.omega_max);
         if !(lo..=hi).contains(&omega0) {
             return Err(format!(
                 "operating speed {omega0} is outside the speed band [omega_min, omega_max] = [{lo}, {hi}]"
             ));
         }
-        let g0 = opening(&sim.ode)?;
+        let g0 = if sim.ode.pumping() {
+            sim.ode.p.pump.g_pump
+        } else {
+            opening(&sim.ode)?
+        };
         sim.ode.g_0 = g0;
         let n = sim.ode.dim();
-        let waves = fill_state(&sim.ode, g0, &mut sim.x[..n]);
+        let waves = fill_state(&sim.ode, g0, omega0, &mut sim.x[..n]);
         sim.ode.waves.reset(t0, waves);
         if let Solver::Fixed(_) = sim.solver {
             sim.check_rk4_step()?;
@@ -227,12 +243,22 @@ impl Simulator {
         })
     }
 
+    /// The governor follows omega_best (never in pump mode: it is off).
     fn best_efficiency(&self) -> bool {
-        self.ode.s.speed_reference == SpeedReference::BestEfficiency
+        self.ode.s.speed_reference == SpeedReference::BestEfficiency && !self.ode.pumping()
     }
 
-    /// omega_best at the present P_g (searched once per value of P_g).
+    /// omega_best at the present P_g (searched once per value of P_g); in
+    /// pump mode the pump's steady speed of best efficiency (phi = phi_b) at
+    /// the reservoir head, whatever the power (0 if it has none).
     pub fn omega_best(&self) -> f64 {
+        if self.ode.pumping() {
+            let p = &self.ode.p;
+            return p
+                .pump
+                .steady_speed_at_ratio(1.0, p.h_0, p.waterway_friction())
+                .unwrap_or(0.0);
+        }
         self.best_speed().speed()
     }
 
@@ -250,6 +276,9 @@ impl Simulator {
 
     /// d omega_best/dP_g at the present P_g, exact (`best_speed::slope`).
     pub fn omega_best_slope(&self) -> f64 {
+        if self.ode.pumping() {
+            return 0.0;
+        }
         let P_g = self.ode.inputs_at(self.t).P_g;
         best_speed::slope(&self.ode, P_g, self.best_speed())
     }
@@ -286,22 +315,42 @@ impl Simulator {
         a
     }
 
+    /// 0 in pump mode: the machine has no generating capability there.
     pub fn P_avail(&self) -> f64 {
+        if self.ode.pumping() {
+            return 0.0;
+        }
         self.available().P
+    }
+
+    /// (P_pump_min, P_pump_max): the pump's steady range of absorbed power at
+    /// the present reservoir head; (0, 0) when generating.
+    pub fn pump_limits(&self) -> (f64, f64) {
+        match self.ode.p.pump_range() {
+            Some(r) if self.ode.pumping() => (r.P_min, r.P_max),
+            _ => (0.0, 0.0),
+        }
     }
 
     /// dP_avail/domega: by the envelope theorem the partial derivative at
     /// the maximising opening (on a limit, or at an interior maximum where
     /// dP/dg = 0), exact by a dual number in the speed.
     pub fn P_avail_slope(&self) -> f64 {
+        if self.ode.pumping() {
+            return 0.0;
+        }
         let Available { omega, g, .. } = self.available();
         steady_point(&self.ode, Dual::new(g, 0.0), Dual::new(omega, 1.0))
             .P_m
             .du
     }
 
-    /// The governor's speed reference now, and its rate.
+    /// The governor's speed reference now, and its rate; (0, 0) in pump
+    /// mode, where the governor is off.
     pub fn omega_set(&self) -> (f64, f64) {
+        if self.ode.pumping() {
+            return (0.0, 0.0);
+        }
         (
             self.ode.inputs_at(self.t).omega_ref,
             self.ode.input_rates.omega_ref,
@@ -372,7 +421,7 @@ impl Simulator {
     }
 
     pub fn outputs(&self) -> Outputs {
-        Outputs::new(&self.ode.p, &self.algebraics())
+        Outputs::new(&self.ode.p, self.ode.s.mode, &self.algebraics())
     }
 
     /// Inputs held from now on.
@@ -413,13 +462,21 @@ impl Simulator {
         for ((xs, &x0), &f0) in x[..n].iter_mut().zip(self.states()).zip(&f[..n]) {
             *xs = x0 + dt * f0;
         }
-        Outputs::new(&self.ode.p, &self.ode.evaluate(self.t + dt, &x[..n], None))
+        Outputs::new(
+            &self.ode.p,
+            self.ode.s.mode,
+            &self.ode.evaluate(self.t + dt, &x[..n], None),
+        )
     }
 
-    /// The governor's switching functions at the current time and states:
-    /// Model Exchange's event indicators.
-    pub fn switching_functions(&self) -> [f64; GUARDS] {
-        self.ode.guards(self.t, self.states())
+    /// The governor's switching functions, then the pump's, at the current
+    /// time and states: Model Exchange's event indicators.
+    pub fn switching_functions(&self) -> [f64; SWITCHING_FUNCTIONS] {
+        let (gov, pump) = (
+            self.ode.guards(self.t, self.states()),
+            self.ode.pump_guards(self.t, self.states()),
+        );
+        std::array::from_fn(|k| if k < GUARDS { gov[k] } else { pump[k - GUARDS] })
     }
 
     /// At a state event (Model Exchange): the governor's mode for the
@@ -603,6 +660,26 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
         ),
         StopReason::ReverseFlow { q_t } => format!(
             "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (pump mode is not modelled)"
+        ),
+        StopReason::PumpZone { ratio } => {
+            let (side, name, bound, why) = if *ratio < p.pump.phi_lo {
+                ("below", "phi_lo", p.pump.phi_lo, "the unstable part-load saddle; absorb more power or lower the head")
+            } else {
+                ("above", "phi_hi", p.pump.phi_hi, "cavitation; absorb less power")
+            };
+            format!(
+                "pump left its operating zone at t = {t} s: phi/phi_b = {ratio} is {side} {name} = {bound} ({why})"
+            )
+        }
+        StopReason::PumpReverse { q_p } => format!(
+            "flow reversal through the pump at t = {t} s: q_p = {q_p} <= 0 (the head {} exceeds what the speed lifts; \
+             too little power absorbed for the head)",
+            p.h_0
+        ),
+        StopReason::PumpRating { P_g } => format!(
+            "P_g = {P_g} at t = {t} s asks the pump's motor for {} pu, above its rating P_pump_rated = {} \
+             (valid: -P_pump_rated <= P_g < 0 in pump mode)",
+            -P_g, p.pump.P_rated
         ),
         StopReason::NotFinite => format!("the plant state became non-finite after t = {t} s"),
     }

@@ -17,8 +17,9 @@ pub use structure::MODEL_STRUCTURE;
 /// Largest lumped-tanh order n; the FMU always declares 2*N_MAX+2 tanh states.
 pub const TANH_ORDER_MAX: usize = 8;
 
-/// numberOfEventIndicators: the governor's switching functions (docs/model.md §6).
-pub const EVENT_INDICATORS: usize = 6;
+/// numberOfEventIndicators: the governor's six switching functions
+/// (docs/model.md §6), then the pump's three (§16).
+pub const EVENT_INDICATORS: usize = 9;
 
 pub const UNITS: &[UnitDef] = &[
     unit("1", 0, 0, 0, 0, 1.0, Some(("%", 100.0, 0.0))),
@@ -327,5 +328,18 @@ variables! {
     rk4_step => fixed(0.005, 1e-6, 1.0, "s", "Fixed internal step of the RK4 solver (solver = 2, which does not read max_step)");
     // Permanent droop and available power (docs/model.md §6, §7.2); last, so that no value reference moves.
     R_p => fixed(0.0, 0.0, 0.2, "1", "Permanent droop of the governor (pu speed per pu opening): e = omega_ref - omega - R_p*(g_ref - g_0), g_0 the initial equilibrium's opening; 0 = none");
-    P_avail => output("1", "Largest steady mechanical power at the present speed and reservoir head with g <= g_max (pu of P_R)");
+    P_avail => output("1", "Largest steady mechanical power at the present speed and reservoir head with g <= g_max (pu of P_R); 0 in pump mode");
+    // Pump mode (docs/model.md §16); last, so that no value reference moves.
+    operating_mode => structural(1, 1, 2, "Operating mode: 1 generating, 2 pumping (the converter sets the absorbed power -P_g; the governor is off)");
+    h_so => fixed(1.34, 0.01, 10.0, "1", "Pump shut-off head at omega = 1 (pu of H_R): h_pump = h_so*omega^2 - c_p*q_p*|q_p|");
+    c_p => fixed(0.736, 0.0, 10.0, "1", "Pump head-flow coefficient");
+    phi_b => fixed(0.65, 1e-3, 10.0, "1", "Pump best-efficiency flow ratio q_p/omega");
+    eta_pmax => fixed(0.92, 0.01, 1.0, "1", "Pump best efficiency: eta_p = eta_pmax*(1 - k_eta*(phi/phi_b - 1)^2)");
+    k_eta => fixed(0.8, 0.0, 100.0, "1", "Curvature of the pump's efficiency in phi/phi_b");
+    phi_lo => fixed(0.75, 0.0, 10.0, "1", "Lower limit of the pump's zone in phi/phi_b (below it: the unstable part-load saddle)");
+    phi_hi => fixed(1.2, 0.0, 10.0, "1", "Upper limit of the pump's zone in phi/phi_b (above it: cavitation)");
+    P_pump_rated => fixed(1.1, 1e-3, 10.0, "1", "Motor rating in pump mode: the largest absorbed power -P_g (pu of P_R)");
+    g_pump => fixed(1.0, 0.0, 1.0, "1", "Guide vane opening while pumping");
+    P_pump_min => output("1", "Smallest steady absorbed power in pump mode at the present reservoir head: at phi/phi_b = phi_lo (pu of P_R); 0 when generating");
+    P_pump_max => output("1", "Largest steady absorbed power in pump mode at the present reservoir head: at phi/phi_b = phi_hi, at most P_pump_rated (pu of P_R); 0 when generating");
 }

@@ -24,8 +24,9 @@ pub use outputs::Outputs;
 
 use super::governor::Windup;
 use super::penstock::{LumpedTanh, PD_STATES_MAX};
+use super::pump::PUMP_GUARDS;
 use super::turbine::{euler::Euler, Constants};
-use super::{Inputs, Parameters, PenstockModel, Physics, ShaftModel, TurbineModel};
+use super::{Inputs, OperatingMode, Parameters, PenstockModel, Physics, ShaftModel, TurbineModel};
 use crate::numerics::delay::DelayLine;
 use crate::numerics::{DenseOutput, Flow, OdeSystem};
 use std::cell::Cell;
@@ -84,9 +85,27 @@ pub struct Algebraics<R = f64> {
 /// Why the plant ended a step early: it left the model's validity (§8).
 #[derive(Clone, Debug, PartialEq)]
 pub enum StopReason {
-    Stall { omega: f64 },
-    Runaway { omega: f64 },
-    ReverseFlow { q_t: f64 },
+    Stall {
+        omega: f64,
+    },
+    Runaway {
+        omega: f64,
+    },
+    ReverseFlow {
+        q_t: f64,
+    },
+    /// Pump mode: the flow ratio phi/phi_b left the zone [phi_lo, phi_hi].
+    PumpZone {
+        ratio: f64,
+    },
+    /// Pump mode: the head drives the water back through the pump.
+    PumpReverse {
+        q_p: f64,
+    },
+    /// Pump mode: the converter asks the motor for more than its rating.
+    PumpRating {
+        P_g: f64,
+    },
     NotFinite,
 }
 
@@ -176,9 +195,10 @@ impl PlantOde {
         self.s.a_qs
     }
 
-    /// Whether the FLOW state is a flow behind the opening (§4.5).
+    /// Whether the FLOW state is a flow behind the opening (§4.5); the
+    /// pump's flow is not throttled by the vanes.
     pub fn orifice_flow(&self) -> bool {
-        uses_orifice_flow(self.s.turbine, self.s.penstock)
+        uses_orifice_flow(self.s.turbine, self.s.penstock) && !self.pumping()
     }
 
     pub fn tanh(&self) -> Option<&LumpedTanh> {
@@ -210,10 +230,46 @@ impl PlantOde {
         if omega > self.p.omega_max {
             return Some(StopReason::Runaway { omega });
         }
+        if self.pumping() {
+            return self.check_pump(t, omega, x[FLOW]);
+        }
         if self.s.turbine == TurbineModel::Euler && x[FLOW] < Q_T_REVERSE {
             return Some(StopReason::ReverseFlow { q_t: x[FLOW] });
         }
         None
+    }
+
+    pub fn pumping(&self) -> bool {
+        self.s.mode == OperatingMode::Pumping
+    }
+
+    /// The pump's zone (docs/model.md §16) at speed omega and flow q_p.
+    fn check_pump(&self, t: f64, omega: f64, q_p: f64) -> Option<StopReason> {
+        let pump = &self.p.pump;
+        if q_p <= 0.0 {
+            return Some(StopReason::PumpReverse { q_p });
+        }
+        let ratio = pump.flow_ratio(omega, q_p);
+        if !(pump.phi_lo..=pump.phi_hi).contains(&ratio) {
+            return Some(StopReason::PumpZone { ratio });
+        }
+        // With the external shaft the motor is the generator model's.
+        let P_g = self.inputs_at(t).P_g;
+        if self.s.shaft == ShaftModel::Internal && -P_g > pump.P_rated {
+            return Some(StopReason::PumpRating { P_g });
+        }
+        None
+    }
+
+    /// The pump's switching functions (zone limits, zero flow) at (t, x);
+    /// 1 (never crossing) when generating.
+    pub(crate) fn pump_guards(&self, t: f64, x: &[f64]) -> [f64; PUMP_GUARDS] {
+        if !self.pumping() {
+            return [1.0; PUMP_GUARDS];
+        }
+        let pump = &self.p.pump;
+        let ratio = pump.flow_ratio(self.speed(t, x), x[FLOW]);
+        [ratio - pump.phi_lo, pump.phi_hi - ratio, x[FLOW]]
     }
 }
 

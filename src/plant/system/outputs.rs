@@ -4,7 +4,7 @@
 
 use super::Algebraics;
 use crate::numerics::dual::Real;
-use crate::plant::{shaft, Parameters};
+use crate::plant::{shaft, OperatingMode, Parameters};
 
 /// User-facing outputs of docs/model.md §9.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -32,7 +32,7 @@ pub struct Outputs<R = f64> {
 }
 
 impl<R: Real> Outputs<R> {
-    pub fn new(p: &Parameters, a: &Algebraics<R>) -> Outputs<R> {
+    pub fn new(p: &Parameters, mode: OperatingMode, a: &Algebraics<R>) -> Outputs<R> {
         let P_R = p.P_R();
         Outputs {
             omega: a.omega,
@@ -56,7 +56,15 @@ impl<R: Real> Outputs<R> {
             eta_h: a.eta_h,
             // Mechanical power over the hydraulic power of the flow at the
             // reservoir's gross head h_0.
-            eta_total: if a.q.re() > 0.0 {
+            eta_total: if mode == OperatingMode::Pumping {
+                // Pumping: the hydraulic power lifted to the reservoir's
+                // gross head over the shaft power absorbed.
+                if a.P_m.re() < 0.0 {
+                    a.q * a.h_0 * p.P_hyd_base() / (a.P_m * P_R)
+                } else {
+                    R::cst(0.0)
+                }
+            } else if a.q.re() > 0.0 {
                 a.P_m * P_R / (a.q * a.h_0 * p.P_hyd_base())
             } else {
                 R::cst(0.0)

@@ -140,6 +140,10 @@ impl PlantOde {
         W_plus: R,
     ) -> (Hydraulics<R>, Option<Inlet<R>>) {
         let (p, c) = (&self.p, &self.c);
+        if self.pumping() {
+            let inlet = self.inlet(x, W_plus);
+            return (p.pump.hydraulics(p, c, &inlet, at), Some(inlet));
+        }
         match self.s.turbine {
             TurbineModel::Euler => {
                 let inlet = self.inlet(x, W_plus);
@@ -212,6 +216,22 @@ impl PlantOde {
             R::cst(0.0)
         };
         let gp = &p.governor;
+        if self.pumping() {
+            // The converter sets the absorbed power; the vanes stay put.
+            let g = R::cst(p.pump.g_pump);
+            return Control {
+                domega_dt,
+                w_dot: R::cst(0.0),
+                filtered: false,
+                gov: GovernorOut {
+                    e: R::cst(0.0),
+                    u: g,
+                    g_ref: g,
+                    dx_i_dt: R::cst(0.0),
+                    dg_dt: R::cst(0.0),
+                },
+            };
+        }
         let filtered = gp.T_d > 0.0;
         let w_dot = if filtered {
             derivative_filter(gp.T_d, omega, x[X_D])

@@ -45,6 +45,10 @@ impl PlantOde {
 
     /// The governor's switching functions at (t, x) in the current mode.
     pub(crate) fn guards(&self, t: f64, x: &[f64]) -> [f64; GUARDS] {
+        if self.pumping() {
+            // The governor is off: nothing of it switches.
+            return [1.0; GUARDS];
+        }
         let a = self.evaluate(t, x, None);
         let v_dot = match self.windup {
             Windup::SlidingLow | Windup::SlidingHigh => self.v_dot(t, x),
@@ -64,6 +68,9 @@ impl PlantOde {
     /// (`OdeSystem::locate_switch`).
     pub(super) fn locate_governor_switch(&mut self, step: &dyn DenseOutput) -> Option<f64> {
         let (t0, h) = (step.t0(), step.h());
+        if self.pumping() {
+            return None;
+        }
         if self.switches_at.0 == t0 && self.switches_at.1 >= MAX_SWITCHES_AT_ONCE {
             return None;
         }
@@ -89,6 +96,9 @@ impl PlantOde {
     /// The governor's mode at (t, x), moving x_i onto a sliding limit when
     /// the mode needs it (`OdeSystem::switch`).
     pub(super) fn switch_governor(&mut self, t: f64, x: &mut [f64]) {
+        if self.pumping() {
+            return;
+        }
         let gp = self.p.governor;
         let v = self.v(t, x);
         if let Some(x_i) = governor::sliding_integrator(&gp, self.windup, v) {

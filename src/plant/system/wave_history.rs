@@ -113,6 +113,8 @@ impl PlantOde {
     fn waves_leaving(&self, t: f64, x: &[f64]) -> [f64; 2] {
         let arriving = self.waves.eval(t - self.p.T_e);
         let q = match self.s.turbine {
+            // The pump's state is its own flow q_p = -q.
+            _ if self.pumping() => -x[FLOW],
             TurbineModel::Euler => self.c.r * x[FLOW],
             _ => ieee::flow_travelling_wave(x[G].max(0.0), self.Z_0, self.p.f_p1, arriving[0]),
         };

@@ -93,3 +93,49 @@ def test_ffr_search_in_the_grid_brackets_its_capacity():
     # Activation measured against the converter's own lag: within 1.3 s, not at once.
     assert 0.1 < at["activation_s"] <= 1.3
     assert not reserves.ffr_grid("vshp", 1, 6.0, c * reserves.FAIL_ABOVE, N44)["pass"]
+
+
+# --- Pumping (vshp.grid.pumping): the reserve up is absorbing less -------------------
+
+PUMP = dict(p0=master.P_PUMP, plant=master.PUMP_PLANT)
+
+
+def test_pumping_fcrd_search_brackets_its_capacity_within_the_headroom():
+    """The pumping unit's FCR-D: a pass at its capacity and a fail 5 % above, run again
+    here; the capacity no more than its headroom down to P_pump_min; at the end of the
+    test the droop's closed form (the capacity exactly, at 49.5 Hz), i.e. the unit
+    absorbs less by the capacity, and its speed has fallen."""
+    row = reserves.search_row((N44, "FCR-D", "vshp", 1, 6.0, 1, 1.0, master.P_PUMP,
+                               master.PUMPING))
+    assert row["operating_mode"] == master.PUMPING
+    c = row["capacity_mw"] / reserves.S_H_MW
+    assert 0 < c <= -master.P_PUMP - row["P_pump_min"]
+    at = reserves.fcrd_vshp(1, 6.0, c, **PUMP)
+    assert at["pass"] and not reserves.fcrd_vshp(1, 6.0, c * reserves.FAIL_ABOVE, **PUMP)["pass"]
+    tr = at["trace"]
+    assert tr["dp"][-1] == pytest.approx(c, abs=1e-6)
+    assert -(master.P_PUMP + tr["dp"]).min() <= -master.P_PUMP + 1e-9
+    assert tr["omega"][-1] < tr["omega"][0] - 1e-3
+
+
+def test_pumping_ffr_in_the_grid_absorbs_less_for_the_hold():
+    c = 0.1
+    r = reserves.ffr_grid("vshp", 1, 6.0, c, N44, **PUMP)
+    assert not r["stalled"], r["stop_message"]
+    assert r["criteria"]["triggered"] and r["pass"], r["criteria"]
+    # Held at the capacity: the absorbed power 0.9 - c pu for at least 5 s.
+    assert r["hold_s"] >= 5.0
+    t, dp = r["trace"]["t"], r["trace"]["dp"]
+    during = (t > r["t_crossing_s"] + 1.3) & (t < r["t_crossing_s"] + 5.0)
+    assert np.abs(dp[during] - c).max() < 0.01 * c
+
+
+def test_fixed_speed_pump_offers_no_ffr_in_the_grid():
+    """Its one trip run: the frequency falls through 49.7 Hz, its power does not move,
+    so the search ends at zero."""
+    row = reserves.search_row((N44, "FFR", master.FIXED_PUMP, 1, 6.0, 1, 1.0, master.P_PUMP,
+                               master.PUMPING))
+    assert row["capacity_mw"] == 0.0 and row["fail_above"] is True
+    r = reserves.ffr_grid(master.FIXED_PUMP, 1, 6.0, reserves.C_MIN, N44, master.P_PUMP)
+    assert r["criteria"]["triggered"] and not r["pass"]
+    assert np.all(r["trace"]["dp"] == 0.0)

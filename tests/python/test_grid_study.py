@@ -286,3 +286,77 @@ def test_helics_federation_stops_cleanly_at_a_stall(fmu_path):
     assert "omega_min = 0.97" in fed.stop_message
     assert federation.max_difference(fed, ref) <= 1e-9
     assert fed.timing["returncodes"] == [0, 0, 0]
+
+
+# --- Pumping (vshp.grid.pumping): VSHP's operating_mode 2 at 0.9 pu absorbed ---------
+
+def test_pumping_runs_on_the_generating_units_machine_dispatch():
+    """The IEEE 14-bus loads fall by the 1.8 pu between pumping and generating 0.9 pu,
+    so that the machines carry what they carry with the unit generating: the PV
+    machines exactly, the slack within the change of the losses (2 MW)."""
+    from vshp.grid.grid import PUMP_LOAD, Converter, Grid, PumpLoad
+
+    a, b = Grid(PumpLoad(), master.P_PUMP, None), Grid(Converter(), -master.P_PUMP, None)
+    pe_a, pe_b = (np.asarray(g.ss.dae.y[g.ss.GENROU.Pe.a]) for g in (a, b))
+    loads = [float(np.sum([p for i, p in zip(g.ss.PQ.idx.v, g.ss.PQ.p0.v) if i != PUMP_LOAD]))
+             for g in (a, b)]
+    assert loads[0] == pytest.approx(loads[1] - 1.8, abs=1e-12)
+    assert a.unit_power() == pytest.approx(master.P_PUMP, abs=1e-9)
+    assert np.abs(pe_a[1:] - pe_b[1:]).max() < 1e-9
+    assert 0.0 < abs(pe_a[0] - pe_b[0]) < 0.02
+
+
+@pytest.fixture(scope="module")
+def pump_runs(fmu_path):
+    from vshp.grid import pumping
+
+    specs = {"pump_droop": pumping._pump("droop", "ieee14", t_end=20.0),
+             "fixed": Spec(master.FIXED_PUMP, event="trip", p0=master.P_PUMP, t_end=20.0)}
+    return dict(zip(specs, batch.run_many(specs.values(), jobs=1)))
+
+
+def test_the_fixed_speed_pump_is_a_constant_load_under_the_trip(pump_runs):
+    r = pump_runs["fixed"]
+    row = r.metrics()
+    # The frequency falls ...
+    assert row["nadir_hz"] < 59.8
+    # ... and its absorbed power does not move: nothing for a reserve to be made of.
+    assert np.all(r.data["P_inj"] == master.P_PUMP)
+    assert row["operating_mode"] == master.PUMPING and row["energy_10s_pu_s"] == 0.0
+
+
+def test_pumping_droop_lowers_the_absorbed_power_within_the_pumps_limits(pump_runs):
+    """The droop's closed form at the end (the frequency then nearly still): the
+    injection is -0.9 + K_f*(1 - f_bus8), i.e. the absorbed power falls as the
+    frequency falls, and stays between P_pump_min and P_pump_max."""
+    from vshp.grid import pumping
+
+    r = pump_runs["pump_droop"]
+    assert not r.stalled, r.stop_message
+    d, row = r.data, r.metrics()
+    assert row["operating_mode"] == master.PUMPING
+    k_f = master.converter_setup("droop", master.T_A)[0]["K_f"]
+    expected = master.P_PUMP + k_f * (1.0 - d["f_bus8"][-1])
+    assert d["P_inj"][-1] == pytest.approx(expected, abs=2e-3)
+    assert d["P_inj"][-1] > master.P_PUMP + 0.02
+    lo, hi = pumping.limits((master.T_A,))[master.T_A]
+    v = conclusions.pump_response(row, lo, hi)
+    assert v["right_sign"] and v["within_limits"], v
+    # The unit slows as it absorbs less, and the shaft's energy balance closes.
+    assert d["omega"][-1] < d["omega"][0] - 1e-3
+    e = checks.energy_balance(r)
+    assert e["relative"] < checks.BOUNDS["energy_relative"], e
+
+
+def test_summary_rows_carry_the_operating_mode(pump_runs):
+    from vshp.grid import pumping
+
+    assert Spec("B0").operating_mode == Spec("vshp").operating_mode == 1
+    assert Spec("vshp", plant=master.PUMP_PLANT).operating_mode == master.PUMPING
+    data = {"results": {r.spec.key(): r for r in pump_runs.values()},
+            "limits": pumping.limits((master.T_A,))}
+    rows = pumping.summary_rows(data)
+    assert {r["operating_mode"] for r in rows} == {master.PUMPING}
+    assert all(r["study"] == "pumping" for r in rows)
+    pump = next(r for r in rows if r["unit"] == "vshp")
+    assert pump["P_pump_min"] < -master.P_PUMP < pump["P_pump_max"]

@@ -108,3 +108,66 @@ def test_capacity_search_from_a_guess_ends_on_the_same_bracket(guess):
     # A guess within 5 % below the limit needs its own trial and the one above only.
     if 0.237 / reserves.FAIL_ABOVE < guess <= 0.237:
         assert calls == [guess, guess * reserves.FAIL_ABOVE]
+
+
+# --- Pumping: the reserve up is absorbing less (vshp.grid.pumping) -------------------
+
+def test_fixed_speed_pump_offers_no_fcrd():
+    """A constant load's power does not follow the frequency: nothing passes, and
+    the search ends at zero with a fail at its bottom."""
+    r = reserves.fcrd_fixed_pump(reserves.C_MIN)
+    assert not r["pass"] and not r["criteria"]["half_in_time"]
+    assert np.all(r["trace"]["dp"] == 0.0)
+    res = reserves.search_capacity(lambda c: (reserves.fcrd_fixed_pump(c)["pass"], None))
+    assert res["capacity_pu"] == 0.0 and res["fail_above"] is True
+
+
+def test_pump_low_limit_is_named_only_when_reached():
+    """Pumping at 0.9 pu with P_pump_min 0.7: a command up by 0.2 reaches the limit,
+    by 0.1 does not; the gate at g_pump (= g_max) and a speed below the guard are not
+    limits in pump mode."""
+    t = np.arange(0.0, 10.0, 0.02)
+    for up, named in ((0.2, True), (0.1, False)):
+        trace = {"t": t, "dp": np.where(t > 1.0, up, 0.0), "g": np.ones_like(t),
+                 "omega": np.full_like(t, 0.85)}
+        limits = reserves.active_limits(trace, up, -0.9, 1.0, pump=(0.7, 1.1))
+        assert limits == (["pump's low limit (P_pump_min)"] if named else [])
+
+
+def _pump_row(energy, p_max, p_min, p0=-0.9):
+    return {"key": "k", "case": "droop", "system": "ieee14", "p0": p0,
+            "energy_10s_pu_s": energy, "P_inj_max": p_max, "P_inj_min": p_min}
+
+
+@pytest.mark.parametrize("row, sign, within", [
+    (_pump_row(0.5, -0.8, -0.9), True, True),       # absorbs less, down to 0.8 pu
+    (_pump_row(-0.5, -0.9, -1.0), False, True),     # absorbs more: the wrong sign
+    (_pump_row(0.5, -0.8, -0.95), False, True),     # once above its dispatch by 5 %
+    (_pump_row(0.5, -0.6, -0.9), True, False),      # below P_pump_min 0.7
+])
+def test_pump_response_criteria(row, sign, within):
+    from vshp.grid import conclusions
+
+    v = conclusions.pump_response(row, 0.7, 1.1)
+    assert v["right_sign"] is sign and v["within_limits"] is within
+    assert v["absorbed_min"] == -row["P_inj_max"]
+
+
+def test_pump_reserve_verdicts_compare_per_T_a():
+    from vshp.grid import conclusions
+
+    def row(unit, mode, T_a, mw, p0):
+        return {"product": "FFR", "unit": unit, "operating_mode": mode, "T_a": T_a,
+                "capacity_mw": mw, "p0": p0, "P_pump_min": 0.7 if mode == 2 else None,
+                "pass_at_capacity": True if mw else None, "fail_above": True}
+
+    rows = [row("vshp", 2, 6.0, 15.0, -0.9), row("vshp", 1, 6.0, 10.0, 0.9),
+            row("vshp", 2, 10.0, 18.0, -0.9), row("vshp", 1, 10.0, 20.0, 0.9),
+            row("pump_fixed", 2, 6.0, 0.0, -0.9)]
+    v = conclusions.pump_reserve_verdicts(rows)["FFR"]
+    assert v["pump_more"] == 1 and v["cases"] == 2
+    assert v["pump_spread_mw"] == pytest.approx(3.0) and v["gen_spread_mw"] == pytest.approx(10.0)
+    assert v["fixed_zero"] and v["bracketed"]
+    # 20 MW of headroom (0.9 - 0.7 pu): 15 MW is 75 % of it.
+    assert v["per_T_a"][0]["headroom_share"] == pytest.approx(0.75)
+    assert all(x["within_headroom"] for x in v["per_T_a"])

@@ -49,6 +49,8 @@ def main(argv=None):
     pm.add_argument("--subset", action="store_true")
     pm.add_argument("--jobs", type=int, default=1,
                     help="runs at a time (default 1: each ANDES run is CPU heavy)")
+    pm.add_argument("--resume", action="store_true",
+                    help="read the runs and searches already saved in OUT/pumping back")
     pr = sub.add_parser("pump-report", help="the pumping sections and rows again from "
                         "OUT/pumping")
     pr.add_argument("--out", default="results/grid")
@@ -97,8 +99,9 @@ def main(argv=None):
     if args.cmd == "pump":
         from . import pumping, report_pump
 
-        data = pumping.run(not args.subset, args.jobs)
-        pumping.save(pathlib.Path(args.out) / pumping.STUDY, data)
+        where = pathlib.Path(args.out) / pumping.STUDY
+        data = pumping.run(not args.subset, args.jobs, where, args.resume)
+        pumping.save(where, data)
         pumping.write_results(args.out, data)
         report_pump.write_docs(data, args.doc, args.doc50)
         print(f"pumping: {args.out}/{pumping.STUDY}, {args.doc}, {args.doc50}", file=sys.stderr)

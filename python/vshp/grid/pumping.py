@@ -72,26 +72,55 @@ def limits(T_as=T_AS) -> dict:
     return {T_a: reserves.pump_limits(T_a, P_PUMP, PUMP_PLANT) for T_a in T_as}
 
 
-def run(full=True, jobs=1) -> dict:
+def case_key(case) -> str:
+    """A reserve search's name in the saved results (resume)."""
+    return "-".join(map(str, case))
+
+
+def run(full=True, jobs=1, out=None, resume=False, cases=None, specs=None) -> dict:
     """The trips in both systems, the reserve searches in the 50 Hz one. One run at a
-    time by default: each ANDES run is CPU heavy."""
+    time by default: each ANDES run is CPU heavy. With `out`, each run and search is
+    saved under it as soon as it is done; with `resume`, those found there are read
+    back instead of run again."""
     t0 = time.perf_counter()
     if full:
-        specs = trip_specs(IEEE14) + trip_specs(N44, ffr=0.0)
-        cases, T_as = reserve_cases(), T_AS
+        all_specs = trip_specs(IEEE14) + trip_specs(N44, ffr=0.0)
+        all_cases, T_as = reserve_cases(), T_AS
     else:
-        specs = [_pump("droop", IEEE14, 20.0), _gen("droop", IEEE14, 20.0),
-                 Spec(FIXED_PUMP, event="trip", p0=P_PUMP, system=IEEE14, t_end=20.0)]
-        cases, T_as = reserve_cases((6.0,), ("FCR-D",)), (6.0,)
-    runs = batch.run_many(specs, jobs)
+        all_specs = [_pump("droop", IEEE14, 20.0), _gen("droop", IEEE14, 20.0),
+                     Spec(FIXED_PUMP, event="trip", p0=P_PUMP, system=IEEE14, t_end=20.0)]
+        all_cases, T_as = reserve_cases((6.0,), ("FCR-D",)), (6.0,)
+    specs = all_specs if specs is None else specs
+    cases = all_cases if cases is None else cases
+    out = None if out is None else pathlib.Path(out)
+    done = study.load_runs(out / "runs") if resume and (out / "runs").is_dir() else {}
+    todo = [s for s in specs if s.key() not in done]
+    resumed = {"runs": len(specs) - len(todo)}
+    for chunk in ([todo] if jobs > 1 else [[s] for s in todo]):
+        for s, r in zip(chunk, batch.run_many(chunk, jobs)):
+            done[s.key()] = r
+            if out is not None:
+                study.save_runs(out / "runs", {s.key(): r})
     t_runs = time.perf_counter() - t0
-    res = reserves.study(N44, jobs, cases)
-    return {"results": {s.key(): r for s, r in zip(specs, runs)}, "reserves": res,
+    path = None if out is None else out / "reserves.json"
+    found = ({case_key(r["case"]): r for r in json.loads(path.read_text())}
+             if resume and path is not None and path.is_file() else {})
+    resumed["searches"] = sum(case_key(c) in found for c in cases)
+    for case in cases:
+        if case_key(case) not in found:
+            found[case_key(case)] = dict(reserves.search_row(case), case=list(case))
+            if path is not None:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_text(json.dumps(list(found.values()), indent=1,
+                                           default=study50.json_default))
+    res = [found[case_key(c)] for c in cases]
+    return {"results": {s.key(): done[s.key()] for s in specs}, "reserves": res,
             "limits": limits(T_as),
-            "timing": {"runs": len(runs), "runs_s": t_runs,
+            "timing": {"runs": len(specs), "runs_s": t_runs,
                        "reserve_trials": sum(r["trials"] for r in res),
                        "reserves_s": time.perf_counter() - t0 - t_runs,
-                       "wall_s": time.perf_counter() - t0, "full": full}}
+                       "wall_s": time.perf_counter() - t0, "full": full,
+                       "resumed": resumed}}
 
 
 def summary_rows(data) -> list[dict]:

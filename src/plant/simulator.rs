@@ -659,7 +659,8 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
             p.omega_max
         ),
         StopReason::ReverseFlow { q_t } => format!(
-            "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (pump mode is not modelled)"
+            "reverse flow through the Euler turbine at t = {t} s: q_t = {q_t} < {Q_T_REVERSE} (the turbine equations do not pump: \
+             pump mode is operating_mode = 2, chosen before initialisation)"
         ),
         StopReason::PumpZone { ratio } => {
             let (side, name, bound, why) = if *ratio < p.pump.phi_lo {

@@ -220,7 +220,7 @@ def test_model_exchange_sizes_and_refusals(tmp_path):
         states = [v for v in md.modelVariables if v.derivative is not None]
         assert n.value == len(states) == len(md.derivatives)
         m.fmi3GetNumberOfEventIndicators(m.component, byref(n))
-        assert n.value == len(md.eventIndicators) == 6
+        assert n.value == len(md.eventIndicators) == 9
         message = refused(lambda: m.fmi3DoStep(m.component, 0.0, 0.01, True, None, None,
                                                None, None), log)
         assert message == (

@@ -80,8 +80,8 @@ def test_both_interfaces_share_the_model_identifier(model_description):
     assert me.providesDirectionalDerivative and cs.providesDirectionalDerivative
     assert me.canGetAndSetFMUstate and me.canSerializeFMUstate
     assert me.canNotUseMemoryManagementFunctions
-    # The governor's switching functions (docs/model.md §6, D14).
-    assert model_description.numberOfEventIndicators == 6
+    # The governor's switching functions (docs/model.md §6, D14), then the pump's (§16).
+    assert model_description.numberOfEventIndicators == 9
 
 
 def test_every_derivative_is_declared(model_description, states):
@@ -361,14 +361,14 @@ def test_non_finite_state_is_refused(running, nx, states):
 
 
 def test_event_indicators(running):
-    z = array(6)
-    running.getEventIndicators(z, 6)
+    z = array(9)
+    running.getEventIndicators(z, 9)
     assert all(math.isfinite(v) for v in z)
-    refused(running, lambda: running.fmi2GetEventIndicators(running.component, None, 6),
+    refused(running, lambda: running.fmi2GetEventIndicators(running.component, None, 9),
             "fmi2GetEventIndicators", "null")
-    for ni in (0, 1, 7):
+    for ni in (0, 1, 10):
         refused(running, lambda: running.getEventIndicators(array(max(ni, 1)), ni),
-                "fmi2GetEventIndicators", f"ni = {ni}", "6 event indicators")
+                "fmi2GetEventIndicators", f"ni = {ni}", "9 event indicators")
 
 
 def test_set_time_not_finite(running):

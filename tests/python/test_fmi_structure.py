@@ -127,13 +127,18 @@ def vshp_fmu(tmp_path_factory):
 
 def vshp_configs():
     """Every turbine, penstock and shaft, with the derivative filter and the
-    droop each off and on (other values than the table's samples)."""
+    droop each off and on (other values than the table's samples); then pump
+    mode on every penstock and shaft, absorbing 0.85 pu: (operating_mode,
+    turbine, penstock, order, shaft, T_d, R_p, P_g)."""
     for turbine in (1, 2, 3, 4):
         for penstock, order in ((1, 1), (2, 1), (3, 3)):
             for shaft in (1, 2):
                 for T_d in (0.0, 0.02):
                     for R_p in (0.0, 0.03):
-                        yield turbine, penstock, order, shaft, T_d, R_p
+                        yield 1, turbine, penstock, order, shaft, T_d, R_p, 0.7
+    for penstock, order in ((1, 1), (2, 1), (3, 3)):
+        for shaft in (1, 2):
+            yield 2, 1, penstock, order, shaft, 0.0, 0.0, -0.85
 
 
 def test_vshp_dependencies_match_the_jacobian(vshp_fmu):
@@ -148,20 +153,22 @@ def test_vshp_dependencies_match_the_jacobian(vshp_fmu):
     urefs = [vr[u] for u in unknowns]
     nx = len(states)
     rng = np.random.default_rng(7)
-    for instance, (turbine, penstock, order, shaft, T_d, R_p) in enumerate(vshp_configs()):
+    for instance, config in enumerate(vshp_configs()):
+        mode, turbine, penstock, order, shaft, T_d, R_p, P_g = config
         m = FMU2ModelLogged(guid=md.guid, unzipDirectory=unzipdir,
                             modelIdentifier="VSHP", instanceName=f"me{instance}")
         m.instantiate()
         try:
-            m.start(values={vr["P_g"]: 0.7, vr["h_0"]: 0.95, vr["T_w"]: 1.4,
+            m.start(values={vr["P_g"]: P_g, vr["h_0"]: 0.95, vr["T_w"]: 1.4,
                             vr["T_d"]: T_d, vr["R_p"]: R_p},
-                    integers={vr["turbine_model"]: turbine, vr["penstock_model"]: penstock,
-                              vr["tanh_order"]: order, vr["shaft_model"]: shaft})
+                    integers={vr["operating_mode"]: mode, vr["turbine_model"]: turbine,
+                              vr["penstock_model"]: penstock, vr["tanh_order"]: order,
+                              vr["shaft_model"]: shaft})
             x0 = _states(m, nx)
             for point in range(3):
                 x = x0 + 0.01 * (np.abs(x0) + 0.05) * rng.uniform(-1, 1, nx) * (point > 0)
                 _set_states(m, x)
-                u = {"P_g": 0.7 + 0.1 * rng.uniform(-1, 1), "omega_ref": 1 + 0.02 * rng.uniform(-1, 1),
+                u = {"P_g": P_g + 0.1 * rng.uniform(-1, 1), "omega_ref": 1 + 0.02 * rng.uniform(-1, 1),
                      "omega_shaft": 1 + 0.02 * rng.uniform(-1, 1)}
                 m.setReal([vr[k] for k in u], list(u.values()))
                 for known in inputs + states:
@@ -281,6 +288,7 @@ def test_vshp_initial_unknowns_match_perturbations(vshp_fmu):
               if v.causality == "input" or (v.causality == "parameter" and v.type == "Real")]
     inputs = {v.name for v in knowns if v.causality == "input"}
     seen = set()
+    cases = []
     for turbine in (1, 2, 3, 4):
         for penstock, order in ((1, 1), (3, 2)):
             for shaft in (1, 2):
@@ -293,21 +301,30 @@ def test_vshp_initial_unknowns_match_perturbations(vshp_fmu):
                     # but inside its rate limit, so der_g follows P_g.
                     reals = {"P_g": 0.9 if speed_reference == 2 else 0.65,
                              "R_p": 0.02 * (turbine % 2), "T_d": 0.03 * (shaft == 2)}
-                    base = initial_values(md, unzipdir, reals, integers, unknowns)
-                    assert base is not None, (reals, integers)
-                    for k in knowns:
-                        x = reals.get(k.name, float(k.start))
-                        dx = 1e-4 * max(abs(x), 1e-2)
-                        up = x + dx if k.max is None or x + dx <= float(k.max) else x - dx
-                        moved = initial_values(md, unzipdir, {**reals, k.name: up}, integers,
-                                               unknowns)
-                        if moved is None:
-                            continue
-                        for u, a, b in zip(unknowns, base, moved):
-                            if abs(a - b) > INITIAL_NOISE * max(abs(a), abs(b), 1e-3):
-                                assert k.name in structure[u], (
-                                    f"{u} at initialisation changes with {k.name} "
-                                    f"({integers}) but does not declare it")
-                                seen.add((u, k.name))
+                    cases.append((integers, reals))
+    # Pump mode at two heads: the motor's rating bounds the zone at 1.0, not at 0.85.
+    for penstock, order in ((1, 1), (3, 2)):
+        for shaft in (1, 2):
+            for h_0, P_g, omega in ((1.0, -0.9, 1.0), (0.85, -0.75, 0.95)):
+                cases.append(({"operating_mode": 2, "penstock_model": penstock,
+                               "tanh_order": order, "shaft_model": shaft},
+                              {"P_g": P_g, "h_0": h_0, "omega_shaft": omega}))
+    for integers, reals in cases:
+        base = initial_values(md, unzipdir, reals, integers, unknowns)
+        assert base is not None, (reals, integers)
+        for k in knowns:
+            x = reals.get(k.name, float(k.start))
+            dx = 1e-4 * max(abs(x), 1e-2)
+            up = x + dx if k.max is None or x + dx <= float(k.max) else x - dx
+            moved = initial_values(md, unzipdir, {**reals, k.name: up}, integers,
+                                   unknowns)
+            if moved is None:
+                continue
+            for u, a, b in zip(unknowns, base, moved):
+                if abs(a - b) > INITIAL_NOISE * max(abs(a), abs(b), 1e-3):
+                    assert k.name in structure[u], (
+                        f"{u} at initialisation changes with {k.name} "
+                        f"({integers}) but does not declare it")
+                    seen.add((u, k.name))
     on_inputs = {(u, k) for u, ks in structure.items() for k in ks if k in inputs}
     assert on_inputs <= seen, sorted(on_inputs - seen)

@@ -1,7 +1,7 @@
 """Writes the hand-made seeds of the fuzz corpora (fuzz/corpus/<target>/seed-*).
 
 deserialize_state: real serialized FMU states of every turbine and penstock
-model, before initialisation and after stepping, through FMPy; the first byte
+model and of pump mode, before initialisation and after stepping, through FMPy; the first byte
 (5) tells the target to put in the build's GUID and recompute the checksum.
 call_sequence and values: byte programs that reach stepping quickly.
 Run (in a source checkout): vshp fuzz-seeds target/fmu/VSHP.fmu
@@ -41,31 +41,35 @@ def states(fmu):
     md = read_model_description(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzip = extract(fmu)
-    for turbine in (1, 2, 3, 4):
+    # Every turbine model generating (P_g 0.7, then 0.4), and pump mode
+    # (operating_mode 2, which ignores the turbine model; P_g -0.9, then -0.85).
+    runs = [(1, turbine, f"t{turbine}", (0.7, 0.4)) for turbine in (1, 2, 3, 4)]
+    runs.append((2, 1, "pump-", (-0.9, -0.85)))
+    for mode, turbine, name, (P_start, P_next) in runs:
         for penstock in (1, 2, 3):
             s = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
                           modelIdentifier=md.coSimulation.modelIdentifier, instanceName="seed")
             s.instantiate()
-            s.setInteger([vr["turbine_model"], vr["penstock_model"], vr["tanh_order"]],
-                         [turbine, penstock, 2])
+            s.setInteger([vr["operating_mode"], vr["turbine_model"], vr["penstock_model"],
+                          vr["tanh_order"]], [mode, turbine, penstock, 2])
             st = s.getFMUstate()
-            write("deserialize_state", f"t{turbine}p{penstock}-setup", b"\x05" + s.serializeFMUstate(st))
+            write("deserialize_state", f"{name}p{penstock}-setup", b"\x05" + s.serializeFMUstate(st))
             s.freeFMUstate(st)
             s.setupExperiment(startTime=0.0)
             s.enterInitializationMode()
-            s.setReal([vr["P_g"]], [0.7])
+            s.setReal([vr["P_g"]], [P_start])
             s.exitInitializationMode()
             t = 0.0
             for _ in range(10):
                 s.doStep(t, 0.05)
                 t += 0.05
-            s.setReal([vr["P_g"]], [0.4])
+            s.setReal([vr["P_g"]], [P_next])
             s.doStep(t, 0.05)
             st = s.getFMUstate()
             data = s.serializeFMUstate(st)
-            write("deserialize_state", f"t{turbine}p{penstock}-step", b"\x05" + data)
+            write("deserialize_state", f"{name}p{penstock}-step", b"\x05" + data)
             if penstock == 2:
-                write("deserialize_state", f"t{turbine}p2-regress-unsorted-waves",
+                write("deserialize_state", f"{name}p2-regress-unsorted-waves",
                       b"\x05" + swap_first_waves(data, len(md.modelVariables)))
             s.freeFMUstate(st)
             s.terminate()

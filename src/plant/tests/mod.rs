@@ -410,3 +410,5 @@ fn tangent_matches_central_differences() {
         }
     }
 }
+
+mod pump;

@@ -27,7 +27,8 @@ const FMU: Fmu = Fmu {
     description: "Converter of a variable speed unit: droop with dead band, virtual inertia, \
 fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed \
 guard down to the turbine's power P_turbine and the turbine's capability P_avail (a timed boost \
-above it); P_g follows the set-point through a first-order lag; per unit on the plant's bases",
+above it); pump mode for a negative P_ref, within the pump's zone [P_pump_min, P_pump_max] of \
+absorbed power; P_g follows the set-point through a first-order lag; per unit on the plant's bases",
     generation_tool: concat!("vshp-generator ", env!("CARGO_PKG_VERSION"), " build.rs"),
     units: &[base_unit("1", 0), base_unit("s", 1), base_unit("1/s", -1)],
     variables: generator_variables::VARIABLES,
@@ -65,14 +66,23 @@ at <code>ffr_ramp*P_ffr</code> per second to zero, and can trigger again \
 <code>omega_trip</code> the converter stops drawing on the shaft's kinetic energy, the shaft stops \
 decelerating from its side, and the unit keeps its base power. The guard wins over \
 <code>P_min</code> (below <code>omega_trip</code> it draws <code>P_floor</code> even if \
-<code>P_min</code> is higher); <code>omega_trip = 0</code> turns it off. All inputs accept \
+<code>P_min</code> is higher); <code>omega_trip = 0</code> turns it off. \
+<b>Pump mode</b> when <code>P_ref</code> &lt; 0 (the set-point's sign decides; the absorbed power \
+is <code>-P_g</code>): connect VSHP's outputs <code>P_pump_min</code> and <code>P_pump_max</code> \
+to the inputs of the same names (unconnected, 0 and 1e3 bind nothing). <code>P*</code> is the same \
+sum, so a frequency drop lowers the absorbed power (droop, virtual inertia and FFR are upward \
+reserve); it is limited to <code>[-min(P_max, P_pump_max), -P_pump_min]</code> (the rating wins over \
+the zone's floor), then the same lag and ramp limit. The speed guard, <code>P_avail</code> with its \
+boost and <code>P_min</code> are generating-only and off in pump mode. All inputs accept \
 input derivatives. It can get, set and serialize its state.</p>\n\
 <pre>\nT_f * df_m/dt = f_grid - f_m\n\
 P_sust = min(P_ref + K_f*dz(1 - f_grid), max(P_avail, P_min) + cap)\n\
 P* = P_sust - 2*H_v*df_m/dt + P_ffr_out\n\
 P_floor = clamp(P_turbine, 0, P_max)\n\
 P_lim = min(P_max, P_floor + (P_max - P_floor)*clamp((omega - omega_trip)/(omega_guard - omega_trip), 0, 1))\n\
-T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| &lt;= P_rate\n</pre>\n\
+T_p * dP_g/dt = min(max(P*, P_min), P_lim) - P_g,   |dP_g/dt| &lt;= P_rate\n\
+pump mode (P_ref &lt; 0): P_sust = P_ref + K_f*dz(1 - f_grid),  P_lim = -P_pump_min\n\
+T_p * dP_g/dt = max(min(P*, P_lim), -min(P_max, P_pump_max)) - P_g,   |dP_g/dt| &lt;= P_rate\n</pre>\n\
 <p>Reference results (FMI-LS-REF): <a href=\"fmi-ls-ref.txt\">fmi-ls-ref.txt</a>.</p>",
 };
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{b2260615-9b6a-d844-709a-9cb294559870}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{7d9be095-af26-ea6f-f1dc-096482a307a6}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); pump mode for a negative P_ref, within the pump&apos;s zone [P_pump_min, P_pump_max] of absorbed power; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -37,16 +37,16 @@
     <ScalarVariable name="T_p" valueReference="4" description="Time constant of the converter&apos;s power control (first-order lag)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" min="0.0001" max="100.0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_min" valueReference="5" description="Lower power limit (pu); the speed guard wins over it (below omega_trip the converter draws P_turbine even if P_min is higher)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="P_min" valueReference="5" description="Lower power limit in generating mode (P_ref &gt;= 0; pu); the speed guard wins over it (below omega_trip the converter draws P_turbine even if P_min is higher); not applied in pump mode (P_ref &lt; 0), where P_pump_min is the floor" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="P_max" valueReference="6" description="Converter power rating: upper power limit (pu of the plant&apos;s P_R)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="P_max" valueReference="6" description="Converter power rating (pu of the plant&apos;s P_R), in both directions: the upper limit of P_g in generating mode, the largest absorbed power -P_g in pump mode (P_ref &lt; 0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="1.1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_guard" valueReference="7" description="Speed guard: full power P_max at and above this speed, falling linearly to the turbine&apos;s P_turbine at omega_trip (pu)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="3.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_trip" valueReference="8" description="Speed guard: at and below this speed the converter draws at most P_turbine (within [0, P_max]), so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="omega_trip" valueReference="8" description="Speed guard: at and below this speed the converter draws at most P_turbine (within [0, P_max]), so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off); off in pump mode" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0.0" max="3.0" start="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="P_rate" valueReference="9" description="Ramp limit of the drawn power |dP_g/dt| (pu/s)" causality="parameter" variability="tunable" initial="exact">
@@ -61,7 +61,7 @@
     <ScalarVariable name="f_grid" valueReference="12" description="Grid frequency (pu, 1 = nominal)" causality="input">
       <Real unit="1" min="0.5" max="1.5" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="P_ref" valueReference="13" description="Power set-point before droop and virtual inertia (pu of P_R)" causality="input">
+    <ScalarVariable name="P_ref" valueReference="13" description="Power set-point before droop and virtual inertia (pu of P_R); its sign sets the mode: &gt;= 0 generating, &lt; 0 pumping (absorbed power -P_ref)" causality="input">
       <Real unit="1" min="-10.0" max="10.0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="omega" valueReference="14" description="Turbine speed from the plant model, for the speed guard (pu of n_R)" causality="input">
@@ -82,7 +82,7 @@
     <ScalarVariable name="P_inertia" valueReference="19" description="Virtual inertia share -2*H_v*df_m/dt of the set-point (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="P_lim" valueReference="20" description="Present upper power limit min(P_max, P_guard(omega, P_turbine)) (pu)" causality="output" initial="calculated">
+    <ScalarVariable name="P_lim" valueReference="20" description="Present upper power limit (pu): min(P_max, P_guard(omega, P_turbine)) in generating mode, -P_pump_min in pump mode" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="f_m" valueReference="21" description="Filtered grid frequency (pu)" causality="output" initial="calculated">
@@ -97,7 +97,7 @@
     <ScalarVariable name="P_rate_back" valueReference="24" description="Rate at which the droop above P_avail is taken back after t_boost (pu/s)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1/s" min="1e-6" max="100.0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="P_avail" valueReference="25" description="Largest steady power the turbine can give now (pu; connect to VSHP.P_avail): bounds P_ref + droop, never below P_min; the default 1e3 means unconnected" causality="input">
+    <ScalarVariable name="P_avail" valueReference="25" description="Largest steady power the turbine can give now (pu; connect to VSHP.P_avail): bounds P_ref + droop, never below P_min, in generating mode only; the default 1e3 means unconnected" causality="input">
       <Real unit="1" start="1000.0"/>
     </ScalarVariable>
     <ScalarVariable name="P_sust" valueReference="26" description="Sustained part P_ref + droop after the capability bound P_avail (pu)" causality="output" initial="calculated">
@@ -127,6 +127,12 @@
     <ScalarVariable name="P_ffr_out" valueReference="34" description="FFR share of the set-point: P_ffr from the trigger for t_ffr_hold, then ramped to 0 at ffr_ramp*P_ffr per second (pu)" causality="output" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="P_pump_min" valueReference="35" description="Least power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_min): in pump mode (P_ref &lt; 0) P_g stays at or below -P_pump_min; unused in generating mode; the default 0 means unconnected" causality="input">
+      <Real unit="1" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_pump_max" valueReference="36" description="Largest power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_max): in pump mode (P_ref &lt; 0) P_g stays at or above -min(P_max, P_pump_max); unused in generating mode; the default 1e3 means unconnected" causality="input">
+      <Real unit="1" min="0.0" start="1000.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -135,7 +141,7 @@
       <Unknown index="18" dependencies="13 14 26"/>
       <Unknown index="19" dependencies="13"/>
       <Unknown index="20" dependencies="13"/>
-      <Unknown index="21" dependencies="15 29"/>
+      <Unknown index="21" dependencies="15 29 36"/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies="15"/>
       <Unknown index="27" dependencies="13 14 26"/>
@@ -143,14 +149,14 @@
       <Unknown index="35" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" dependencies="1 2 13 14"/>
-      <Unknown index="17" dependencies="1 2 13 14"/>
+      <Unknown index="16" dependencies="1 2 13 14 36 37"/>
+      <Unknown index="17" dependencies="1 2 13 14 36 37"/>
       <Unknown index="18" dependencies="1 2 13 14"/>
       <Unknown index="19" dependencies="1 2 13"/>
       <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies="7 8 9 15 29"/>
+      <Unknown index="21" dependencies="7 8 9 15 29 36"/>
       <Unknown index="22" dependencies="13"/>
-      <Unknown index="23" dependencies="1 2 13 14 15"/>
+      <Unknown index="23" dependencies="1 2 13 14 15 36 37"/>
       <Unknown index="27" dependencies="1 2 13 14"/>
       <Unknown index="28" dependencies="24"/>
       <Unknown index="35" dependencies=""/>

@@ -25,6 +25,19 @@
 //! [`Ffr`]: `P_ffr_out` steps to `P_ffr` when `f_grid` falls to `f_ffr`, is held,
 //! then ramped back; it lasts seconds, so like the virtual inertia it comes
 //! after the capability bound.
+//!
+//! Pump mode (docs/model.md §13, "Pump mode"): the sign of the set-point
+//! decides, `P_ref < 0` pumping (absorbed power `-P_g`), so that no extra
+//! input can disagree with the set-point's direction. `P*` is the same sum,
+//! so a frequency drop raises it, lowering the absorbed power (upward
+//! reserve), and the lag and rate limit are the same; the limits are the
+//! pump's zone and the rating, `P_target = max(min(P*, -P_pump_min),
+//! -min(P_max, P_pump_max))` (the rating wins, as the guard does in generating
+//! mode). The generating-only pieces are off: the speed guard (a pump's speed
+//! falls with its power by design, there is no stall to stop), the
+//! capability bound with its boost (nothing to bound: VSHP's `P_avail` is 0
+//! in pump mode) and the floor `P_min`. The FFR stays: it lowers the absorbed
+//! power as it raises the generated one.
 
 use numerics::dopri5::Dopri5;
 use numerics::{DenseOutput, Flow, Integrator, OdeSystem, Outcome};
@@ -61,6 +74,9 @@ pub struct Inputs {
     pub omega: f64,
     pub P_avail: f64,
     pub P_turbine: f64,
+    /// The pump's zone of absorbed power (positive), pump mode only.
+    pub P_pump_min: f64,
+    pub P_pump_max: f64,
 }
 
 impl Inputs {
@@ -72,7 +88,14 @@ impl Inputs {
             omega: self.omega + rate.omega * dt,
             P_avail: self.P_avail + rate.P_avail * dt,
             P_turbine: self.P_turbine + rate.P_turbine * dt,
+            P_pump_min: self.P_pump_min + rate.P_pump_min * dt,
+            P_pump_max: self.P_pump_max + rate.P_pump_max * dt,
         }
+    }
+
+    /// Pump mode: a negative set-point (`-0.0` is generating).
+    pub fn pumping(&self) -> bool {
+        self.P_ref < 0.0
     }
 }
 
@@ -95,7 +118,7 @@ pub struct Signals {
     pub P_sust: f64,
     /// Set-point before the limits.
     pub P_star: f64,
-    /// Upper limit `min(P_max, P_guard(omega))`.
+    /// Upper limit: `min(P_max, P_guard(omega))` generating, `-P_pump_min` pumping.
     pub P_lim: f64,
     /// Set-point after the limits.
     pub P_target: f64,
@@ -160,8 +183,12 @@ impl Params {
         u.P_avail.max(self.P_min)
     }
 
-    /// Sustained part above the bound (negative below it).
+    /// Sustained part above the bound (negative below it); in pump mode,
+    /// which has no bound, `-inf`: never above it.
     pub fn excess(&self, u: &Inputs) -> f64 {
+        if u.pumping() {
+            return f64::NEG_INFINITY;
+        }
         u.P_ref + self.droop(u) - self.bound(u)
     }
 
@@ -169,18 +196,34 @@ impl Params {
     /// ([`Boost::cap`]; infinite: unbounded, and then bit for bit the
     /// converter without the bound) and the FFR share `p_ffr`.
     pub fn signals(&self, u: &Inputs, x: &[f64; NX], cap: f64, p_ffr: f64) -> Signals {
+        self.signals_in(u.pumping(), u, x, cap, p_ffr)
+    }
+
+    /// [`Params::signals`] in the mode `pump`, which [`advance`] holds over a
+    /// piece of integration so that no stage sees the other mode's limits.
+    fn signals_in(&self, pump: bool, u: &Inputs, x: &[f64; NX], cap: f64, p_ffr: f64) -> Signals {
         let df_m = (u.f_grid - x[F_M]) / self.T_f;
         let p_droop = self.droop(u);
         let p_inertia = -2.0 * self.H_v * df_m;
-        let p_sust = (u.P_ref + p_droop).min(self.bound(u) + cap);
+        let p_sust = if pump {
+            u.P_ref + p_droop
+        } else {
+            (u.P_ref + p_droop).min(self.bound(u) + cap)
+        };
         let mut p_star = p_sust + p_inertia;
         // Added only when non-zero: `-0.0 + 0.0` is `+0.0`, and with the FFR
         // idle the set-point is the one without it, bit for bit.
         if p_ffr != 0.0 {
             p_star += p_ffr;
         }
-        let p_lim = self.P_max.min(self.p_guard(u));
-        let p_target = p_star.max(self.P_min).min(p_lim);
+        let (p_lim, p_target) = if pump {
+            // The rating is applied last: it wins over the zone's floor.
+            let p_lim = -u.P_pump_min;
+            (p_lim, p_star.min(p_lim).max(-self.P_max.min(u.P_pump_max)))
+        } else {
+            let p_lim = self.P_max.min(self.p_guard(u));
+            (p_lim, p_star.max(self.P_min).min(p_lim))
+        };
         let dp_g = ((p_target - x[P_G]) / self.T_p).clamp(-self.P_rate, self.P_rate);
         Signals {
             P_droop: p_droop,
@@ -206,13 +249,15 @@ impl Params {
     }
 
     /// Times at which the excess, inputs moving from `u0` at `t0` along
-    /// `rate`, has a kink (the dead band's edges, `P_avail` crossing `P_min`);
-    /// not finite where an input does not move.
-    fn kinks(&self, u0: &Inputs, rate: &Inputs, t0: f64) -> [f64; 3] {
+    /// `rate`, has a kink (the dead band's edges, `P_avail` crossing `P_min`)
+    /// or a jump (`P_ref` crossing zero, the mode's change); not finite where
+    /// an input does not move.
+    fn kinks(&self, u0: &Inputs, rate: &Inputs, t0: f64) -> [f64; 4] {
         [
             t0 + (1.0 - self.dz - u0.f_grid) / rate.f_grid,
             t0 + (1.0 + self.dz - u0.f_grid) / rate.f_grid,
             t0 + (self.P_min - u0.P_avail) / rate.P_avail,
+            t0 - u0.P_ref / rate.P_ref,
         ]
     }
 
@@ -232,7 +277,7 @@ impl Params {
     ) -> Option<f64> {
         let above = |t: f64| self.excess(&u0.along(rate, t - t0)) > level(t);
         let side = above(a);
-        let mut ends = [b; 4];
+        let mut ends = [b; 5];
         for (e, k) in ends.iter_mut().zip(self.kinks(u0, rate, t0)) {
             if k > a && k < b {
                 *e = k;
@@ -247,6 +292,19 @@ impl Params {
             lo = hi;
         }
         None
+    }
+
+    /// The first time in `(t, t1]` at which the mode differs from the one at
+    /// `t` (`P_ref`, a straight line, crossing zero), located by bisection to
+    /// rounding, or `t1`.
+    fn mode_change(&self, u0: &Inputs, rate: &Inputs, t0: f64, t: f64, t1: f64) -> f64 {
+        let pump = |s: f64| u0.along(rate, s - t0).pumping();
+        let now = pump(t);
+        if pump(t1) != now {
+            bisect(|s| pump(s) != now, t, t1)
+        } else {
+            t1
+        }
     }
 
     /// When the FFR, triggered at `since`, has ramped back to zero.
@@ -490,6 +548,8 @@ struct Ode<'a> {
     t0: f64,
     boost: Boost,
     ffr: Ffr,
+    /// The mode over the piece, [`Params::signals_in`].
+    pump: bool,
 }
 
 impl OdeSystem for Ode<'_> {
@@ -498,7 +558,8 @@ impl OdeSystem for Ode<'_> {
     }
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         let u = self.u0.along(&self.rate, t - self.t0);
-        let s = self.p.signals(
+        let s = self.p.signals_in(
+            self.pump,
             &u,
             &[x[F_M], x[P_G]],
             self.boost.cap(self.p, t),
@@ -514,8 +575,8 @@ impl OdeSystem for Ode<'_> {
 
 /// Advances `x`, `boost` and `ffr` from `t0` (inputs `u0` there, changing at
 /// `rate`) to `t1` with Dormand-Prince 5(4) at relative and absolute
-/// tolerance `tol`, split at the boost's and the FFR's transitions so that
-/// they are exact whatever the communication steps; the clamps are kinks that
+/// tolerance `tol`, split at the boost's and the FFR's transitions and at the
+/// mode's change so that they are exact whatever the communication steps; the clamps are kinks that
 /// the step-size control resolves. `h_next` carries the step proposal from one
 /// call to the next.
 #[allow(clippy::too_many_arguments)] // one integration, its data named
@@ -541,7 +602,8 @@ pub fn advance(
         }
         let te = boost
             .next_event(p, &u0, &rate, t0, t, t1)
-            .min(ffr.next_event(p, &u0, &rate, t0, t, t1));
+            .min(ffr.next_event(p, &u0, &rate, t0, t, t1))
+            .min(p.mode_change(&u0, &rate, t0, t, t1));
         let mut ode = Ode {
             p,
             u0,
@@ -549,6 +611,7 @@ pub fn advance(
             t0,
             boost: *boost,
             ffr: *ffr,
+            pump: u.pumping(),
         };
         integrate(&mut ode, t, te, x, tol, h_next)?;
         boost.anchor(p, te);
@@ -612,6 +675,8 @@ mod tests {
             omega: 1.0,
             P_avail: 1e3,
             P_turbine: 0.0,
+            P_pump_min: 0.0,
+            P_pump_max: 1e3,
         }
     }
 
@@ -681,6 +746,164 @@ mod tests {
                 self.boost.cap(&self.p, self.t),
                 self.ffr.share(&self.p, self.t),
             )
+        }
+    }
+
+    /// Pumping at `p_ref` < 0 in the zone [0.69, 1.31] of VSHP's defaults at
+    /// h_0 = 1; the speed low, the turbine's power and capability as VSHP
+    /// gives them in pump mode, a generating floor that would bind: none of
+    /// them may act.
+    fn pumping(p_ref: f64) -> Inputs {
+        Inputs {
+            omega: 0.5,
+            P_avail: 0.0,
+            P_turbine: -0.9,
+            P_pump_min: 0.69,
+            P_pump_max: 1.31,
+            ..at(p_ref)
+        }
+    }
+
+    /// Steady P_g = clamp(P_ref + K_f*(1 - f), -min(P_max, P_pump_max),
+    /// -P_pump_min), worked out by hand: a frequency drop lowers the absorbed
+    /// power, a rise raises it; each limit binds; the rating wins over the
+    /// zone's floor.
+    #[test]
+    fn pump_mode_droop_settles_within_the_pumps_zone() {
+        let p = Params {
+            P_min: 0.3,
+            ..defaults()
+        };
+        for (f, p_max, pump_max, steady) in [
+            (0.995, 1.1, 1.31, -0.8),  // -0.9 + 20*0.005
+            (1.004, 1.1, 1.31, -0.98), // -0.9 - 20*0.004
+            (0.98, 1.1, 1.31, -0.69),  // -0.5: at -P_pump_min
+            (1.02, 1.1, 1.31, -1.1),   // -1.3: at the rating
+            (1.02, 1.1, 1.0, -1.0),    // at -P_pump_max
+            (0.98, 0.6, 1.31, -0.6),   // rating 0.6 below the zone's 0.69
+        ] {
+            let p = Params { P_max: p_max, ..p };
+            let calm = Inputs {
+                P_pump_max: pump_max,
+                ..pumping(-0.9)
+            };
+            let mut r = Run::new(p, &calm);
+            assert_eq!(r.x[P_G], (-0.9f64).max(-p_max.min(pump_max)));
+            let u = Inputs { f_grid: f, ..calm };
+            r.held(5.0, u);
+            assert!(
+                (r.x[P_G] - steady).abs() < 1e-9,
+                "{f} {p_max} {pump_max}: {}",
+                r.x[P_G]
+            );
+            let s = r.signals(&u);
+            assert_eq!((s.P_lim, r.boost), (-0.69, Boost::Armed));
+            assert!(
+                (s.P_sust - (-0.9 + 20.0 * (1.0 - f))).abs() < 1e-14,
+                "{s:?}"
+            );
+        }
+    }
+
+    /// Unconnected (P_pump_min 0, P_pump_max 1e3) the zone binds nothing but
+    /// the direction: a droop larger than the set-point stops the pump at 0,
+    /// it never turns it into generation; P_avail 0 bounds nothing.
+    #[test]
+    fn pump_mode_unconnected_stops_at_zero_absorbed_power() {
+        let u = Inputs {
+            f_grid: 0.98,
+            ..at(-0.2)
+        };
+        let u = Inputs { P_avail: 0.0, ..u };
+        let mut r = Run::new(defaults(), &Inputs { f_grid: 1.0, ..u });
+        assert_eq!(r.x[P_G], -0.2);
+        r.held(20.0, u);
+        let s = r.signals(&u);
+        assert!((s.P_sust - 0.2).abs() < 1e-14, "{s:?}");
+        assert!(r.x[P_G].abs() < 1e-9, "{}", r.x[P_G]);
+        assert_eq!(r.boost, Boost::Armed);
+    }
+
+    /// A frequency ramp of -0.005 pu/s in pump mode with H_v = 4: the
+    /// inertia share -2*4*(-0.005) = +0.04 lowers the absorbed power from
+    /// 0.9 to 0.86, as it raises the generated power in generating mode.
+    #[test]
+    fn pump_mode_virtual_inertia_lowers_the_absorbed_power_on_a_frequency_drop() {
+        let p = Params {
+            K_f: 0.0,
+            H_v: 4.0,
+            ..defaults()
+        };
+        let u = pumping(-0.9);
+        let mut r = Run::new(p, &u);
+        let rate = Inputs {
+            f_grid: -0.005,
+            ..Inputs::default()
+        };
+        r.to(2.0, u, rate);
+        let s = r.signals(&u.along(&rate, 2.0));
+        assert!((s.P_inertia - 0.04).abs() < 1e-9, "{s:?}");
+        assert!((r.x[P_G] + 0.86).abs() < 1e-8, "{}", r.x[P_G]);
+    }
+
+    /// A set-point step from -0.7 to -1.0: the lag's initial slope -3 pu/s
+    /// is cut to -1 pu/s down to -0.9 at 0.2 s, then the lag's exponential.
+    #[test]
+    fn pump_mode_ramp_limit_bounds_the_slope() {
+        let mut r = Run::new(defaults(), &pumping(-0.7));
+        r.held(0.1, pumping(-1.0));
+        assert!((r.x[P_G] + 0.8).abs() < 1e-9, "{}", r.x[P_G]);
+        r.held(0.2, pumping(-1.0));
+        assert!((r.x[P_G] + 0.9).abs() < 1e-9, "{}", r.x[P_G]);
+        r.held(0.5, pumping(-1.0));
+        let closed = -1.0 + 0.1 * (-3.0f64).exp();
+        assert!((r.x[P_G] - closed).abs() < 1e-9, "{}", r.x[P_G]);
+    }
+
+    /// P_ref ramped at -0.21 pu/s from 0.3 crosses zero at 10/7 s, inside a
+    /// 20 ms step: until then P_g lags the ramp by 0.21*T_p, from then on the
+    /// target is -P_pump_min = -0.69 and P_g falls at P_rate to -0.59, then
+    /// follows the lag. The closed form holds on either side of the switch.
+    #[test]
+    fn the_mode_changes_where_p_ref_crosses_zero_inside_a_step() {
+        let p = defaults();
+        let u = Inputs {
+            P_pump_min: 0.69,
+            ..at(0.3)
+        };
+        let rate = Inputs {
+            P_ref: -0.21,
+            ..Inputs::default()
+        };
+        let mut r = Run::new(p, &u);
+        let tc = 0.3 / 0.21;
+        let lag = 0.21 * p.T_p;
+        let at_tc = lag * (1.0 - (-tc / p.T_p).exp());
+        let t_rate_end = tc + (at_tc + 0.59);
+        let closed = |t: f64| {
+            if t <= tc {
+                0.3 - 0.21 * t + lag * (1.0 - (-t / p.T_p).exp())
+            } else if t <= t_rate_end {
+                at_tc - (t - tc)
+            } else {
+                -0.69 + 0.1 * (-(t - t_rate_end) / p.T_p).exp()
+            }
+        };
+        for t in [1.0, 1.42, 1.44, 1.6, 1.84, 1.9, 2.3, 3.0] {
+            r.to(t, u.along(&rate, r.t), rate);
+            assert_eq!(
+                r.signals(&u.along(&rate, r.t)).P_lim < 0.0,
+                r.t > tc,
+                "{}",
+                r.t
+            );
+            assert!(
+                (r.x[P_G] - closed(r.t)).abs() < 1e-9,
+                "t {}: {} against {}",
+                r.t,
+                r.x[P_G],
+                closed(r.t)
+            );
         }
     }
 

@@ -3,7 +3,8 @@
 //! shaft: VSHP owns the inertia) and a grid model.
 //!
 //! Inputs: grid frequency `f_grid`, set-point `P_ref`, turbine speed `omega`,
-//! the turbine's capability `P_avail` and mechanical power `P_turbine`. The set-point gets a droop share on the
+//! the turbine's capability `P_avail` and mechanical power `P_turbine`, the
+//! pump's zone `P_pump_min`, `P_pump_max`. The set-point gets a droop share on the
 //! frequency deviation (with a dead band), bounded by `P_avail` except for a
 //! timed boost, and a virtual inertia share on the filtered frequency's
 //! derivative, and, when the frequency falls to `f_ffr`, a fast frequency
@@ -12,6 +13,9 @@
 //! the shaft slows towards `omega_trip`, and the drawn power `P_g` follows it
 //! through a rate-limited first-order lag; the grid receives `P_e = P_g`
 //! (lossless).
+//! A negative `P_ref` is pump mode (inputs `P_pump_min`, `P_pump_max`: the
+//! pump's zone of absorbed power): the same set-point, limited to the zone
+//! and the rating, without the speed guard, the capability bound and `P_min`.
 //! The physics is in [`converter`]; every FMI rule is checked by the generic
 //! layer `fmi2-export`, the integrator is the `numerics` crate's. Only
 //! `exports`, the expansion of the export macro, is `unsafe`.
@@ -35,8 +39,10 @@ const N: usize = VARIABLES.len();
 const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// The inputs, in the order of `rate`/`anchor`.
-const INPUTS: [u32; NU] = [F_GRID, P_REF, OMEGA, P_AVAIL, P_TURBINE];
-const NU: usize = 5;
+const INPUTS: [u32; NU] = [
+    F_GRID, P_REF, OMEGA, P_AVAIL, P_TURBINE, P_PUMP_MIN, P_PUMP_MAX,
+];
+const NU: usize = 7;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Converter {
@@ -104,6 +110,8 @@ impl Converter {
             omega: u(2),
             P_avail: u(3),
             P_turbine: u(4),
+            P_pump_min: u(5),
+            P_pump_max: u(6),
         }
     }
 
@@ -114,6 +122,8 @@ impl Converter {
             omega: self.rate[2],
             P_avail: self.rate[3],
             P_turbine: self.rate[4],
+            P_pump_min: self.rate[5],
+            P_pump_max: self.rate[6],
         }
     }
 
@@ -161,8 +171,8 @@ impl FmuModel for Converter {
     /// The magic of the states VSHP.fmu writes too, so that the states stay
     /// byte for byte those of earlier versions.
     const STATE_MAGIC: [u8; 8] = *b"VSHPSTAT";
-    /// 4: the FFR's state.
-    const STATE_VERSION: u32 = 4;
+    /// 5: the pump's zone as inputs (4: the FFR's state).
+    const STATE_VERSION: u32 = 5;
 
     fn new() -> Self {
         let mut values = [0.0; N];
@@ -255,10 +265,20 @@ impl FmuModel for Converter {
         (self.x, self.boost, self.ffr) = self.state();
         self.initialised = true;
         let (s, x, _, u) = self.signals();
-        log(&format!(
-            "converter starts at P_g = {} (P* = {}, upper limit {} at omega = {})",
-            x[X_P_G], s.P_star, s.P_lim, u.omega
-        ));
+        log(&if u.pumping() {
+            format!(
+                "converter starts pumping at P_g = {} (P* = {}, absorbed power within [{}, {}])",
+                x[X_P_G],
+                s.P_star,
+                u.P_pump_min,
+                u.P_pump_max.min(Self::params(&self.values).P_max)
+            )
+        } else {
+            format!(
+                "converter starts at P_g = {} (P* = {}, upper limit {} at omega = {})",
+                x[X_P_G], s.P_star, s.P_lim, u.omega
+            )
+        });
         Ok(())
     }
 

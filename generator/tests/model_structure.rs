@@ -1,7 +1,8 @@
 //! Generator.fmu's ModelStructure is computed from the model: the FMI
 //! layer's probe (`fmi2_export::structure`) over samples of its functions
 //! (droop with and without dead band, virtual inertia, the reserve, the
-//! capability bound and its boost, the speed guard) must find the committed
+//! capability bound and its boost, the speed guard, pump mode within the
+//! pump's zone) must find the committed
 //! table (generator/variables/src/structure.rs, which build.rs writes into
 //! modelDescription.xml). The model has no directional derivatives, so the
 //! probe sees only whether an input changes an output.
@@ -27,6 +28,9 @@ fn samples() -> Vec<Sample> {
         &[(P_AVAIL, 0.52), (P_REF, 0.5), (T_BOOST, 1.0)],
         &[(OMEGA, 0.88), (P_TURBINE, 0.4)],
         &[(P_STEP, 0.1), (T_STEP, 1.0), (P_MIN, 0.3), (P_MAX, 0.6)],
+        // Pump mode: the absorbed power at the zone's top, then at its floor.
+        &[(P_REF, -0.9), (P_PUMP_MIN, 0.69), (P_PUMP_MAX, 0.8)],
+        &[(P_REF, -0.5), (P_PUMP_MIN, 0.69), (P_PUMP_MAX, 1.31)],
     ];
     cases
         .iter()

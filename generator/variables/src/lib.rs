@@ -79,6 +79,8 @@ pub const T_FFR_HOLD: u32 = 31;
 pub const FFR_RAMP: u32 = 32;
 pub const T_FFR_REARM: u32 = 33;
 pub const P_FFR_OUT: u32 = 34;
+pub const P_PUMP_MIN: u32 = 35;
+pub const P_PUMP_MAX: u32 = 36;
 
 pub const VARIABLES: &[VarDef] = &[
     real(
@@ -139,8 +141,9 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.0),
         (Some(-10.0), Some(10.0)),
         "1",
-        "Lower power limit (pu); the speed guard wins over it (below omega_trip the converter \
-         draws P_turbine even if P_min is higher)",
+        "Lower power limit in generating mode (P_ref >= 0; pu); the speed guard wins over it \
+         (below omega_trip the converter draws P_turbine even if P_min is higher); not applied \
+         in pump mode (P_ref < 0), where P_pump_min is the floor",
     ),
     real(
         "P_max",
@@ -150,7 +153,8 @@ pub const VARIABLES: &[VarDef] = &[
         Some(1.1),
         (Some(0.0), Some(10.0)),
         "1",
-        "Converter power rating: upper power limit (pu of the plant's P_R)",
+        "Converter power rating (pu of the plant's P_R), in both directions: the upper limit of \
+         P_g in generating mode, the largest absorbed power -P_g in pump mode (P_ref < 0)",
     ),
     real(
         "omega_guard",
@@ -172,7 +176,8 @@ pub const VARIABLES: &[VarDef] = &[
         (Some(0.0), Some(3.0)),
         "1",
         "Speed guard: at and below this speed the converter draws at most P_turbine (within [0, P_max]), \
-         so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off)",
+         so the shaft stops decelerating; linear up to P_max at omega_guard (pu; 0 = guard off); \
+         off in pump mode",
     ),
     real(
         "P_rate",
@@ -222,7 +227,8 @@ pub const VARIABLES: &[VarDef] = &[
         Some(0.5),
         (Some(-10.0), Some(10.0)),
         "1",
-        "Power set-point before droop and virtual inertia (pu of P_R)",
+        "Power set-point before droop and virtual inertia (pu of P_R); its sign sets the mode: \
+         >= 0 generating, < 0 pumping (absorbed power -P_ref)",
     ),
     real(
         "omega",
@@ -292,7 +298,8 @@ pub const VARIABLES: &[VarDef] = &[
         None,
         (None, None),
         "1",
-        "Present upper power limit min(P_max, P_guard(omega, P_turbine)) (pu)",
+        "Present upper power limit (pu): min(P_max, P_guard(omega, P_turbine)) in generating \
+         mode, -P_pump_min in pump mode",
     ),
     real(
         "f_m",
@@ -345,7 +352,8 @@ pub const VARIABLES: &[VarDef] = &[
         (None, None),
         "1",
         "Largest steady power the turbine can give now (pu; connect to VSHP.P_avail): \
-         bounds P_ref + droop, never below P_min; the default 1e3 means unconnected",
+         bounds P_ref + droop, never below P_min, in generating mode only; the default 1e3 means \
+         unconnected",
     ),
     real(
         "P_sust",
@@ -442,5 +450,30 @@ pub const VARIABLES: &[VarDef] = &[
         "1",
         "FFR share of the set-point: P_ffr from the trigger for t_ffr_hold, then ramped to 0 \
          at ffr_ramp*P_ffr per second (pu)",
+    ),
+    // The pump's operating zone, appended likewise.
+    real(
+        "P_pump_min",
+        P_PUMP_MIN,
+        Input,
+        Continuous,
+        Some(0.0),
+        (Some(0.0), None),
+        "1",
+        "Least power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_min): in \
+         pump mode (P_ref < 0) P_g stays at or below -P_pump_min; unused in generating mode; \
+         the default 0 means unconnected",
+    ),
+    real(
+        "P_pump_max",
+        P_PUMP_MAX,
+        Input,
+        Continuous,
+        Some(1e3),
+        (Some(0.0), None),
+        "1",
+        "Largest power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_max): in \
+         pump mode (P_ref < 0) P_g stays at or above -min(P_max, P_pump_max); unused in \
+         generating mode; the default 1e3 means unconnected",
     ),
 ];

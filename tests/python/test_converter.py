@@ -1,8 +1,9 @@
 """Generator.fmu as the unit's converter (docs/model.md §13), alone through
 FMPy, against numbers worked out here from the control law: droop share,
 virtual inertia on a frequency ramp, the speed guard's formula, the
-capability bound and its boost, the fast frequency reserve, refusals; and
-the speed guard's floor with VSHP.fmu turning the shaft."""
+capability bound and its boost, the fast frequency reserve, pump mode within
+the pump's zone, refusals; and the speed guard's floor with VSHP.fmu turning
+the shaft."""
 
 import math
 
@@ -53,11 +54,12 @@ def run(c, seconds):
         c.step(DT)
 
 
-def test_validates_with_the_five_inputs():
+def test_validates_with_the_seven_inputs():
     assert validate_fmu(str(cc.GENERATOR)) == []
     md = read_model_description(str(cc.GENERATOR))
     inputs = sorted(v.name for v in md.modelVariables if v.causality == "input")
-    assert inputs == ["P_avail", "P_ref", "P_turbine", "f_grid", "omega"]
+    assert inputs == ["P_avail", "P_pump_max", "P_pump_min", "P_ref", "P_turbine", "f_grid",
+                      "omega"]
     assert md.coSimulation.modelIdentifier == "Generator"
     assert md.coSimulation.canInterpolateInputs
 
@@ -616,3 +618,80 @@ def test_bad_ffr_parameters_are_refused_and_change_nothing(unzipped, converter, 
     c = converter(FFR)
     run(c, 0.1)
     refused(c, lambda: c.set(name, 0.5), f"{name} (parameter, fixed) cannot be set")
+
+
+# Pump mode (docs/model.md §13, "Pump mode"): a negative P_ref, the absorbed
+# power -P_g within [P_pump_min, min(P_max, P_pump_max)].
+
+# VSHP's zone at h_0 = 1 with its defaults (docs/model.md §16: 0.69-1.31 pu), the
+# speed low and the turbine's outputs as VSHP gives them in pump mode (P_avail 0,
+# P_m < 0), and a generating floor P_min that would bind: none of them may act.
+PUMPING = {"P_ref": -0.9, "P_pump_min": 0.69, "P_pump_max": 1.31, "omega": 0.5,
+           "P_avail": 0.0, "P_turbine": -0.9, "P_min": 0.3}
+
+
+def pump_steady(f, P_ref=-0.9, K_f=20.0, P_max=1.1, P_pump_min=0.69, P_pump_max=1.31):
+    """The steady P_g worked out from the control law: P_ref + K_f*(1 - f)
+    clamped to [-min(P_max, P_pump_max), -P_pump_min]."""
+    return max(min(P_ref + K_f * (1.0 - f), -P_pump_min), -min(P_max, P_pump_max))
+
+
+@pytest.mark.parametrize("f, limits", [
+    (0.995, {}),                      # -0.8: a drop lowers the absorbed power
+    (1.004, {}),                      # -0.98: a rise raises it
+    (0.98, {}),                       # -0.5 asked: held at -P_pump_min
+    (1.02, {}),                       # -1.3 asked: held at the rating P_max
+    (1.02, {"P_pump_max": 1.0}),      # held at -P_pump_max
+    (0.97, {"P_pump_min": 0.4}),      # -0.3 asked: held at the other floor
+])
+def test_pump_mode_frequency_step_settles_at_k_f_df_within_the_zone(converter, f, limits):
+    c = converter({**PUMPING, **limits})
+    assert c.get("P_g") == [-0.9]
+    c.set("f_grid", f)
+    run(c, 3.0)
+    P_g, P_e, P_droop, P_lim = c.get("P_g", "P_e", "P_droop", "P_lim")
+    assert P_droop == pytest.approx(20 * (1 - f), abs=1e-13)
+    expected = pump_steady(f, **{k: v for k, v in limits.items()})
+    assert P_g == pytest.approx(expected, abs=1e-9)
+    assert P_e == P_g
+    assert P_lim == -limits.get("P_pump_min", 0.69)
+
+
+def test_pump_mode_unconnected_limits_bind_nothing_but_the_direction(converter):
+    """With P_pump_min and P_pump_max left at 0 and 1e3, the droop's -0.4 and
+    +0.4 pass in full (the rating 1.1 then binds), and a droop larger than the
+    set-point stops the pump at 0 absorbed power; it never generates."""
+    c = converter({"P_ref": -0.5})
+    for f, expected in [(1.01, -0.7), (0.99, -0.3), (1.04, -1.1), (0.97, 0.0)]:
+        c.set("f_grid", f)
+        run(c, 3.0)
+        assert c.get("P_g") == pytest.approx([expected], abs=1e-9), f
+
+
+def test_pump_mode_virtual_inertia_lowers_the_absorbed_power_on_a_drop(converter):
+    c = converter({**PUMPING, "K_f": 0.0, "H_v": 4.0})
+    c.set_rate("f_grid", -0.005)
+    run(c, 2.0)
+    # -2 * 4 * (-0.005) = +0.04: 0.86 absorbed instead of 0.9.
+    assert c.get("P_inertia") == pytest.approx([0.04], rel=1e-9)
+    assert c.get("P_g") == pytest.approx([-0.86], abs=1e-8)
+
+
+def test_pump_mode_ramp_limit_and_lag_on_a_set_point_step(converter):
+    """-0.7 to -1.0 at 1 s: -1 pu/s (P_rate) to -0.9, then the lag's exponential."""
+    c = converter({**PUMPING, "P_ref": -0.7})
+    run(c, 1.0)
+    c.set("P_ref", -1.0)
+    for t, expected in [(1.1, -0.8), (1.2, -0.9), (1.5, -1.0 + 0.1 * math.exp(-3.0))]:
+        run(c, t - c.t)
+        assert c.get("P_g") == pytest.approx([expected], abs=1e-9), t
+
+
+def test_generating_mode_ignores_the_pump_inputs_bit_for_bit(converter):
+    """The frequency event of the capability tests, with the pump's zone
+    connected (and far from its defaults): every output the same bits."""
+    start = {"P_ref": 0.7, "H_v": 4.0}
+    default = frequency_event(converter(start))
+    zone = frequency_event(converter({**start, "P_pump_min": 0.9, "P_pump_max": 0.95}))
+    assert default.view(np.uint64).tolist() == zone.view(np.uint64).tolist()
+

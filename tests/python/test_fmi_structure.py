@@ -218,12 +218,19 @@ def test_vshp_outputs_on_inputs_in_co_simulation(vshp_fmu):
 # Generator.fmu: no directional derivatives, so finite differences alone
 
 
+# The generating cases set P_pump_min (unused there) above its range's end 0,
+# its default, where the central difference would step out of the range.
+GENERATING = {"P_pump_min": 0.3}
+
 GENERATOR_CASES = [
-    {},
-    {"dz": 0.003, "H_v": 4.0},
-    {"P_avail": 0.45, "P_ref": 0.5, "t_boost": 0.0},
-    {"omega": 0.87, "P_turbine": 0.45},
-    {"P_min": 0.2, "P_max": 0.55, "P_ref": 0.5},
+    GENERATING,
+    {**GENERATING, "dz": 0.003, "H_v": 4.0},
+    {**GENERATING, "P_avail": 0.45, "P_ref": 0.5, "t_boost": 0.0},
+    {**GENERATING, "omega": 0.87, "P_turbine": 0.45},
+    {**GENERATING, "P_min": 0.2, "P_max": 0.55, "P_ref": 0.5},
+    # Pump mode (P_ref < 0): the absorbed power at the zone's top, then at its floor.
+    {"P_ref": -0.9, "P_pump_min": 0.69, "P_pump_max": 0.8},
+    {"P_ref": -0.5, "P_pump_min": 0.69, "P_pump_max": 1.31},
 ]
 
 

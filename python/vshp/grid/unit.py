@@ -6,7 +6,8 @@ step:
 1. `step_converter`: the converter steps with the grid frequency at t_k held, the
    turbine speed at t_k with its slope (VSHP's output derivative,
    fmi2SetRealInputDerivatives) and, when connected, VSHP's `P_avail` and `P_m` at
-   t_k (the capability bound and the speed guard's floor); its
+   t_k (the capability bound and the speed guard's floor) and, where VSHP has them,
+   its `P_pump_min` and `P_pump_max` (the pump's zone, in pump mode); its
    `P_e` at t_k+1 is the power command the grid model is given for the step;
 2. `step_plant`: VSHP steps with `P_g` on the line from the power the grid model
    reported injected at t_k to the one at t_k+1 (the slope as input derivative): the
@@ -88,6 +89,9 @@ class Unit:
         self._vr_omega = self.plant.vr(["omega"])
         self._vr_pg = self.plant.vr(["P_g"])
         self._vr_conv_omega = self.converter.vr(["omega"])
+        # The pump's zone, from a VSHP.fmu that has it (builds before pump mode do not).
+        self._pump_zone = [n for n in ("P_pump_min", "P_pump_max")
+                           if n in self.plant.vars and n in self.converter.vars]
 
     def outputs(self) -> dict:
         """The recorded outputs now (after the last successful step)."""
@@ -125,6 +129,8 @@ class Unit:
         if self.cfg.capability:
             p_avail, p_m = self.plant.get(["P_avail", "P_m"])
             inputs.update(P_avail=float(p_avail), P_turbine=float(p_m))
+            if self._pump_zone:
+                inputs.update(zip(self._pump_zone, map(float, self.plant.get(self._pump_zone))))
         conv.set(inputs)
         conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
         return self._do_step(conv, "converter", t, dt)

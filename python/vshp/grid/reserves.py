@@ -498,13 +498,13 @@ S_H_MW = 100.0
 
 def pump_limits(T_a, p0, plant) -> tuple[float, float]:
     """The pumping unit's (P_pump_min, P_pump_max): VSHP's outputs at its start."""
-    from .unit import PUMP_LIMITS, UnitConfig
     from ..fmu import CoSimulation
+    from .unit import UnitConfig
 
     cfg = UnitConfig()
     with CoSimulation(cfg.vshp_fmu, {"T_a": T_a, **dict(plant)}, {"P_g": p0},
                       tolerance=cfg.tolerance, name="vshp_limits") as fmu:
-        lo, hi = map(float, fmu.get(PUMP_LIMITS))
+        lo, hi = map(float, fmu.get(["P_pump_min", "P_pump_max"]))
     return lo, hi
 
 

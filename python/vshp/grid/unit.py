@@ -6,7 +6,8 @@ step:
 1. `step_converter`: the converter steps with the grid frequency at t_k held, the
    turbine speed at t_k with its slope (VSHP's output derivative,
    fmi2SetRealInputDerivatives) and, when connected, VSHP's `P_avail` and `P_m` at
-   t_k (the capability bound and the speed guard's floor); its
+   t_k (the capability bound and the speed guard's floor) and, where VSHP has them,
+   its `P_pump_min` and `P_pump_max` (the pump's zone, in pump mode); its
    `P_e` at t_k+1 is the power command the grid model is given for the step;
 2. `step_plant`: VSHP steps with `P_g` on the line from the power the grid model
    reported injected at t_k to the one at t_k+1 (the slope as input derivative): the
@@ -31,9 +32,6 @@ CONVERTER_FMU = fmu_path("Generator", check=False)
 # What the master records from each FMU after every step.
 CONVERTER_OUTPUTS = ["P_g", "P_e", "P_star", "P_lim"]
 PLANT_OUTPUTS = ["omega", "P_m", "g", "q", "h", "x_st", "P_avail"]
-# Pump mode (VSHP's operating_mode 2): the absorbed power's bounds at the zone's speed
-# limits, VSHP's outputs into the converter's inputs of the same names.
-PUMP_LIMITS = ["P_pump_min", "P_pump_max"]
 
 
 @dataclass
@@ -71,13 +69,10 @@ class Unit:
         self.plant = CoSimulation(cfg.vshp_fmu, {"turbine_model": cfg.turbine_model, **cfg.plant},
                                   {"P_g": cfg.p0, "omega_ref": cfg.omega_ref},
                                   tolerance=cfg.tolerance, name="vshp")
-        self.pumping = int(cfg.plant.get("operating_mode", 1)) == 2
         try:
             omega0 = float(self.plant.get(["omega"])[0])
-            start = {"f_grid": f0, "P_ref": cfg.p0, "omega": omega0}
-            if self.pumping:
-                start.update(self.pump_limits())
-            self.converter = CoSimulation(cfg.converter_fmu, dict(cfg.converter), start,
+            self.converter = CoSimulation(cfg.converter_fmu, dict(cfg.converter),
+                                          {"f_grid": f0, "P_ref": cfg.p0, "omega": omega0},
                                           tolerance=cfg.tolerance, name="converter")
         except BaseException:
             self.plant.close()
@@ -94,16 +89,15 @@ class Unit:
         self._vr_omega = self.plant.vr(["omega"])
         self._vr_pg = self.plant.vr(["P_g"])
         self._vr_conv_omega = self.converter.vr(["omega"])
+        # The pump's zone, from a VSHP.fmu that has it (builds before pump mode do not).
+        self._pump_zone = [n for n in ("P_pump_min", "P_pump_max")
+                           if n in self.plant.vars and n in self.converter.vars]
 
     def outputs(self) -> dict:
         """The recorded outputs now (after the last successful step)."""
         out = dict(zip(CONVERTER_OUTPUTS, self.converter.get(CONVERTER_OUTPUTS)))
         out.update(zip(PLANT_OUTPUTS, self.plant.get(PLANT_OUTPUTS)))
         return {k: float(v) for k, v in out.items()}
-
-    def pump_limits(self) -> dict:
-        """VSHP's P_pump_min and P_pump_max now (pump mode)."""
-        return {k: float(v) for k, v in zip(PUMP_LIMITS, self.plant.get(PUMP_LIMITS))}
 
     def power_command(self) -> float:
         """P_e now: the power the converter delivers to the grid."""
@@ -135,8 +129,8 @@ class Unit:
         if self.cfg.capability:
             p_avail, p_m = self.plant.get(["P_avail", "P_m"])
             inputs.update(P_avail=float(p_avail), P_turbine=float(p_m))
-        if self.pumping:
-            inputs.update(self.pump_limits())
+            if self._pump_zone:
+                inputs.update(zip(self._pump_zone, map(float, self.plant.get(self._pump_zone))))
         conv.set(inputs)
         conv.fmu.setRealInputDerivatives(self._vr_conv_omega, [1], [d_omega])
         return self._do_step(conv, "converter", t, dt)

@@ -167,6 +167,7 @@ def pump_reserve_verdicts(rows) -> dict:
             per.append({"T_a": T_a, "pump_mw": p["capacity_mw"], "gen_mw": g["capacity_mw"],
                         "difference_mw": p["capacity_mw"] - g["capacity_mw"],
                         "headroom_mw": head_mw,
+                        "omega_min": p.get("omega_min_at_capacity"),
                         "headroom_share": p["capacity_mw"] / head_mw if head_mw > 0 else None,
                         "within_headroom": p["capacity_mw"] <= head_mw * (1 + PUMP_TOL)})
         spread = (lambda d: max(r["capacity_mw"] for r in d.values())

@@ -20,6 +20,8 @@ import json
 import pathlib
 import time
 
+import numpy as np
+
 from . import batch, master, reserves, study, study50
 from .master import FIXED_PUMP, P_PUMP, PUMPING, PUMP_PLANT, Spec
 
@@ -140,7 +142,17 @@ def reserve_rows(data) -> list[dict]:
     keep = ("system", "product", "unit", "turbine", "T_a", "p0", "operating_mode",
             "P_pump_min", "P_pump_max", "speed_reference", "h_0", "capacity_mw",
             "pass_at_capacity", "fail_above", "limited_by", "trials", "rig_capacity_mw")
-    return [{**{k: r.get(k) for k in keep}, "study": STUDY} for r in data["reserves"]]
+    return [{**{k: r.get(k) for k in keep}, **_speed_at_capacity(r), "study": STUDY}
+            for r in data["reserves"]]
+
+
+def _speed_at_capacity(r) -> dict:
+    """The unit's speed in its test at the capacity: the least and the last (the
+    speed falls as the pump absorbs less, and undershoots where the water lags)."""
+    w = np.asarray((r.get("trace") or {}).get("omega", []), dtype=float)
+    w = w[np.isfinite(w)]
+    return {"omega_min_at_capacity": float(w.min()) if len(w) else None,
+            "omega_end_at_capacity": float(w[-1]) if len(w) else None}
 
 
 def save(out, data) -> None:

@@ -107,6 +107,10 @@ def ieee14_section(data) -> str:
     rows = [r for r in pumping.summary_rows(data) if r["system"] == pumping.IEEE14]
     t = f"{HEADING} (trip, T_a = {master.T_A:g} s, 0.9 pu)\n\n"
     t += setup_text(pumping.IEEE14, _limits(data))
+    t += (f"The trip of the main study's events; support off, droop and FFR "
+          f"({pumping.FFR_IEEE14 * S_H_MW:g} MW in both modes, the converter's FFR mode at "
+          f"its default trigger level), the unit pumping and generating, and the fixed-speed "
+          f"pump:\n\n")
     t += trip_part(rows)
     t += _timing(data)
     return t
@@ -130,8 +134,8 @@ def _timing(data) -> str:
 
 def reserve_table(rows) -> str:
     t = ("| product | T_a (s) | unit | dispatch (pu) | capacity (MW) | headroom to "
-         "P_pump_min (MW) | passes at it | fails 5 % above | limited by | trials |\n"
-         "|---|---|---|---|---|---|---|---|---|---|\n")
+         "P_pump_min (MW) | ω min, end at it | passes at it | fails 5 % above | limited by "
+         "| trials |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         if r["unit"] == master.FIXED_PUMP:
             name, ta = "fixed-speed pump (constant load)", "any"
@@ -141,7 +145,9 @@ def reserve_table(rows) -> str:
         head = ("–" if r.get("P_pump_min") is None else
                 f"{(-r['p0'] - r['P_pump_min']) * S_H_MW:.1f}")
         t += (f"| {r['product']} | {ta} | {name} | {r['p0']:+g} | {r['capacity_mw']:.1f} | "
-              f"{head} | {_yes(r['pass_at_capacity'])} | {_yes(r['fail_above'])} | "
+              f"{head} | {f(r.get('omega_min_at_capacity'), 4)}, "
+              f"{f(r.get('omega_end_at_capacity'), 4)} | {_yes(r['pass_at_capacity'])} | "
+              f"{_yes(r['fail_above'])} | "
               f"{r['limited_by']} | {r['trials']} |\n")
     return t
 
@@ -153,7 +159,9 @@ def reserve_lines(rows) -> str:
             f"T_a {x['T_a']:g} s: pumping {x['pump_mw']:.1f} MW against generating "
             f"{x['gen_mw']:.1f} MW ({x['difference_mw']:+.1f} MW), "
             f"{100 * x['headroom_share']:.0f} % of its {x['headroom_mw']:.1f} MW headroom to "
-            f"P_pump_min" for x in v["per_T_a"])
+            f"P_pump_min"
+            + ("" if x["omega_min"] is None else f", its speed down to {x['omega_min']:.4f}")
+            for x in v["per_T_a"])
         t += (f"- {product}: {per}. Pumping offers more than generating in {v['pump_more']} "
               f"of {v['cases']} T_a; over T_a 6-20 s the pumping unit's capacity spans "
               f"{f(v['pump_spread_mw'], 1)} MW, the generating unit's "

@@ -171,3 +171,21 @@ def test_pump_reserve_verdicts_compare_per_T_a():
     # 20 MW of headroom (0.9 - 0.7 pu): 15 MW is 75 % of it.
     assert v["per_T_a"][0]["headroom_share"] == pytest.approx(0.75)
     assert all(x["within_headroom"] for x in v["per_T_a"])
+
+
+def test_the_pumping_rows_and_the_main_studys_replace_only_their_own(tmp_path):
+    """summary.json holds both studies: each writes its rows over its own only."""
+    import json
+
+    from vshp.grid import study
+
+    def rows(study_name, keys):
+        return [{"key": k, "system": "ieee14", **({"study": study_name} if study_name else {})}
+                for k in keys]
+
+    study.update_summary(tmp_path, rows(None, ["a", "b"]))
+    study.update_summary(tmp_path, rows("pumping", ["p"]))
+    study.update_summary(tmp_path, rows(None, ["c"]))
+    study.update_summary(tmp_path, rows("pumping", ["q"]))
+    assert sorted(r["key"] for r in json.loads((tmp_path / "summary.json").read_text())) == \
+        ["c", "q"]

@@ -1,4 +1,5 @@
-"""CLI: `vshp grid study|report|study50|report50|pump|pump-report|run` (also `python -m vshp.grid`; docs/grid-study.md)."""
+"""CLI: `vshp grid study|report|study50|report50|pump|pump-report|run` (also
+`python -m vshp.grid`; docs/grid-study.md)."""
 
 from __future__ import annotations
 

@@ -96,10 +96,11 @@ def setup_text(system, limits) -> str:
          f"characteristic ([model.md](model.md) §16), uncontrolled: not a reserve it can be "
          f"paid for, and the only way for it to give power back is to trip.")
     if system == pumping.IEEE14:
-        t += (" In this system the unit pumping 0.9 pu is 1.8 pu more load than the unit generating 0.9 pu, which its 100 MVA slack machine "
-              "cannot carry: every other load is scaled down by 1.8 pu (P and Q alike), so "
-              "that the machines have the dispatch they have with the unit generating "
-              "0.9 pu. The trip and the machines are the same in both modes.")
+        t += (" In this system the unit pumping 0.9 pu is 1.8 pu more load than the unit "
+              "generating 0.9 pu, which its 100 MVA slack machine cannot carry: every "
+              "other load is scaled down by 1.8 pu (P and Q alike), so that the machines "
+              "have the dispatch they have with the unit generating 0.9 pu. The trip and "
+              "the machines are the same in both modes.")
     return t + "\n\n"
 
 

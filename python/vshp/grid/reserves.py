@@ -16,9 +16,9 @@ The delivered power is the injection minus what the unit injects without the
 reserve in the same event. Pumping, the reserve up is absorbing less: the same
 delivered power, the injection rising from its negative dispatch, bounded by the
 pump's low limit P_pump_min (the zone's low speed limit); the shaft's kinetic energy
-then flows to the water, not to the grid. Power and rates are read with a measuring tolerance of
-1 %: "full" is at least 99 % of the capacity, a deactivation at most 1 % faster
-than its limit.
+then flows to the water, not to the grid. Power and rates are read with a measuring
+tolerance of 1 %: "full" is at least 99 % of the capacity, a deactivation at most
+1 % faster than its limit.
 """
 
 from __future__ import annotations
@@ -410,8 +410,6 @@ def ffr_rig(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=()) 
         conv = master.converter_setup("ffr", T_a, capacity)[0]
         trace, stop = rig_vshp(turbine_model, T_a, conv, frequency, FFR_T_END, p0, plant)
         stalled = stop is not None
-    elif unit == master.FIXED_PUMP:
-        return ffr_grid(unit, turbine_model, T_a, capacity, system, p0, plant)
     else:
         trace, stalled = ffr_b0_rig(capacity, p0, t_ref, f_ref), False
     verdict = check_ffr(trace["t"], np.interp(trace["t"], t_ref, f_ref) * f_n, trace["dp"],

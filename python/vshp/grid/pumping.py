@@ -142,8 +142,13 @@ def reserve_rows(data) -> list[dict]:
     keep = ("system", "product", "unit", "turbine", "T_a", "p0", "operating_mode",
             "P_pump_min", "P_pump_max", "speed_reference", "h_0", "capacity_mw",
             "pass_at_capacity", "fail_above", "limited_by", "trials", "rig_capacity_mw")
-    return [{**{k: r.get(k) for k in keep}, **_speed_at_capacity(r), "study": STUDY}
+    rows = [{**{k: r.get(k) for k in keep}, **_speed_at_capacity(r), "study": STUDY}
             for r in data["reserves"]]
+    for row, r in zip(rows, data["reserves"]):
+        if r.get("failing") and r.get("fail_above") is not None:
+            # Worded again from the failing trial's own record (as search_row does).
+            row["limited_by"] = reserves.limited_by(r["failing"])
+    return rows
 
 
 def _speed_at_capacity(r) -> dict:

@@ -77,6 +77,21 @@ def trip_part(rows) -> str:
     for a, b in pairs:
         if a is not None and b is not None:
             t += comparison_line(a, b)
+    for case in ("droop", "ffr"):
+        a, b = _find(rows, mode=2, case=case), _find(rows, mode=1, case=case)
+        if a is not None and b is not None and b["t_guard_s"] is not None:
+            t += (f"- {label(b)} reaches its speed guard (ω {master.OMEGA_GUARD:g}) "
+                  f"{b['t_guard_s']:.1f} s after the trip (ω min {b['omega_min']:.4f}), which "
+                  f"cuts its power; {label(a)} has no guard to reach (off in pump mode): its "
+                  f"speed falls to {a['omega_min']:.4f}, stalled: {_yes(a['stalled'])}.\n")
+    off = _find(rows, mode=1, case="none")
+    if off is not None:
+        what = ("the loads" if off["system"] == pumping.IEEE14 else
+                f"the other machines' dispatch, {2 * abs(off['p0']) * S_H_MW:.0f} MW apart")
+        t += (f"\nThe support-off pair is the two set-ups' own difference ({what}; and "
+              f"generating, the converter's injection in the trip's voltage dip, down to "
+              f"{off['P_inj_min']:.3f} pu from {off['p0']:g}); the supports' differences are "
+              f"read against it.\n")
     return t + "\n"
 
 

@@ -315,12 +315,18 @@ def active_limits(trace, capacity, p0, t_demand=T_STEP, pump=None) -> list[str]:
 CONVERTER_P_MAX = 1.1
 
 
+def stop_reason(message) -> str:
+    """What stopped the unit, from VSHP's discard message: the quantity, its value and
+    the bound, without the step's preamble and the explanation after them."""
+    return message.split(": ", 2)[-1].split(" (")[0]
+
+
 def limited_by(result) -> str:
     """The failed criteria of a failing test, and what was active in it."""
     failed = [k for k, ok in result["criteria"].items() if not ok]
     if result.get("stalled"):
-        msg = result.get("stop_message", "")
-        failed.append(f"stall: {msg[:160]}" if msg else "stall")
+        failed.append(f"stall: {stop_reason(msg)}" if (msg := result.get("stop_message"))
+                      else "stall")
     active = ", ".join(result["limits"]) or "no limit active: the response is too slow"
     return f"{', '.join(failed)} ({active})"
 

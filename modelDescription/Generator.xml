@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{7d9be095-af26-ea6f-f1dc-096482a307a6}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); pump mode for a negative P_ref, within the pump&apos;s zone [P_pump_min, P_pump_max] of absorbed power; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Generator" guid="{ca92eb0a-d831-cc20-1ba3-670cf6402b70}" description="Converter of a variable speed unit: droop with dead band, virtual inertia, fast frequency reserve (a triggered step, held, ramped back), power and ramp limits, a speed guard down to the turbine&apos;s power P_turbine and the turbine&apos;s capability P_avail (a timed boost above it); pump mode for a negative P_ref, within the pump&apos;s zone [P_pump_min, P_pump_max] of absorbed power; P_g follows the set-point through a first-order lag; per unit on the plant&apos;s bases" generationTool="vshp-generator 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Generator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -133,6 +133,9 @@
     <ScalarVariable name="P_pump_max" valueReference="36" description="Largest power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_max): in pump mode (P_ref &lt; 0) P_g stays at or above -min(P_max, P_pump_max); unused in generating mode; the default 1e3 means unconnected" causality="input">
       <Real unit="1" min="0.0" start="1000.0"/>
     </ScalarVariable>
+    <ScalarVariable name="pump_margin" valueReference="37" description="Fraction of the pump&apos;s zone kept inside it: in pump mode the absorbed power stays within [P_pump_min*(1 + pump_margin), P_pump_max*(1 - pump_margin)], since the speed overshoots a little when it settles at a zone limit (the shaft with the waterway&apos;s slow mode) and VSHP stops a run that leaves the zone" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1" min="0.0" max="1.0" start="0.02"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -149,14 +152,14 @@
       <Unknown index="35" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" dependencies="1 2 13 14 36 37"/>
-      <Unknown index="17" dependencies="1 2 13 14 36 37"/>
+      <Unknown index="16" dependencies="1 2 13 14 36 37 38"/>
+      <Unknown index="17" dependencies="1 2 13 14 36 37 38"/>
       <Unknown index="18" dependencies="1 2 13 14"/>
       <Unknown index="19" dependencies="1 2 13"/>
       <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies="7 8 9 15 29 36"/>
+      <Unknown index="21" dependencies="7 8 9 15 29 36 38"/>
       <Unknown index="22" dependencies="13"/>
-      <Unknown index="23" dependencies="1 2 13 14 15 36 37"/>
+      <Unknown index="23" dependencies="1 2 13 14 15 36 37 38"/>
       <Unknown index="27" dependencies="1 2 13 14"/>
       <Unknown index="28" dependencies="24"/>
       <Unknown index="35" dependencies=""/>

@@ -31,9 +31,12 @@
 //! input can disagree with the set-point's direction. `P*` is the same sum,
 //! so a frequency drop raises it, lowering the absorbed power (upward
 //! reserve), and the lag and rate limit are the same; the limits are the
-//! pump's zone and the rating, `P_target = max(min(P*, -P_pump_min),
-//! -min(P_max, P_pump_max))` (the rating wins, as the guard does in generating
-//! mode). The generating-only pieces are off: the speed guard (a pump's speed
+//! pump's zone, kept the fraction m = `pump_margin` inside it, and the
+//! rating, `P_target = max(min(P*, -P_pump_min*(1 + m)), -min(P_max,
+//! P_pump_max*(1 - m)))` (the rating
+//! wins, as the guard does in generating mode; the margin because the speed
+//! overshoots a little when it settles at a zone limit, and VSHP stops a run
+//! that leaves the zone). The generating-only pieces are off: the speed guard (a pump's speed
 //! falls with its power by design, there is no stall to stop), the
 //! capability bound with its boost (nothing to bound: VSHP's `P_avail` is 0
 //! in pump mode) and the floor `P_min`. The FFR stays: it lowers the absorbed
@@ -63,6 +66,8 @@ pub struct Params {
     pub t_ffr_hold: f64,
     pub ffr_ramp: f64,
     pub t_ffr_rearm: f64,
+    /// Fraction of the pump's zone limits kept inside them.
+    pub pump_margin: f64,
 }
 
 /// The inputs at one instant, and their rates of change (first-order hold).
@@ -218,8 +223,9 @@ impl Params {
         }
         let (p_lim, p_target) = if pump {
             // The rating is applied last: it wins over the zone's floor.
-            let p_lim = -u.P_pump_min;
-            (p_lim, p_star.min(p_lim).max(-self.P_max.min(u.P_pump_max)))
+            let m = self.pump_margin;
+            let p_lim = -(u.P_pump_min * (1.0 + m));
+            (p_lim, p_star.min(p_lim).max(-self.P_max.min(u.P_pump_max * (1.0 - m))))
         } else {
             let p_lim = self.P_max.min(self.p_guard(u));
             (p_lim, p_star.max(self.P_min).min(p_lim))
@@ -664,6 +670,7 @@ mod tests {
             t_ffr_hold: 5.0,
             ffr_ramp: 0.2,
             t_ffr_rearm: 900.0,
+            pump_margin: 0.0,
         }
     }
 
@@ -802,6 +809,28 @@ mod tests {
                 (s.P_sust - (-0.9 + 20.0 * (1.0 - f))).abs() < 1e-14,
                 "{s:?}"
             );
+        }
+    }
+
+    /// With a margin m the zone's limits move inwards by the fraction m: the
+    /// steady P_g at a large drop is -P_pump_min*(1 + m), at a large rise
+    /// -P_pump_max*(1 - m) (the rating above it), and inside the zone the
+    /// margin changes nothing.
+    #[test]
+    fn pump_margin_keeps_the_power_inside_the_zone() {
+        let m = 0.02;
+        let p = Params {
+            pump_margin: m,
+            P_max: 2.0,
+            ..defaults()
+        };
+        for (f, steady) in [(0.98, -0.69 * 1.02), (1.03, -1.31 * 0.98), (0.995, -0.8)] {
+            let calm = pumping(-0.9);
+            let mut r = Run::new(p, &calm);
+            let u = Inputs { f_grid: f, ..calm };
+            r.held(5.0, u);
+            assert!((r.x[P_G] - steady).abs() < 1e-9, "{f}: {}", r.x[P_G]);
+            assert_eq!(r.signals(&u).P_lim, -(0.69 * (1.0 + m)));
         }
     }
 

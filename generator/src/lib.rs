@@ -89,6 +89,7 @@ impl Converter {
             t_ffr_hold: v(T_FFR_HOLD),
             ffr_ramp: v(FFR_RAMP),
             t_ffr_rearm: v(T_FFR_REARM),
+            pump_margin: v(PUMP_MARGIN),
         }
     }
 

@@ -630,10 +630,15 @@ PUMPING = {"P_ref": -0.9, "P_pump_min": 0.69, "P_pump_max": 1.31, "omega": 0.5,
            "P_avail": 0.0, "P_turbine": -0.9, "P_min": 0.3}
 
 
+PUMP_MARGIN = 0.02  # the table's default pump_margin, a fraction of the limits
+
+
 def pump_steady(f, P_ref=-0.9, K_f=20.0, P_max=1.1, P_pump_min=0.69, P_pump_max=1.31):
     """The steady P_g worked out from the control law: P_ref + K_f*(1 - f)
-    clamped to [-min(P_max, P_pump_max), -P_pump_min]."""
-    return max(min(P_ref + K_f * (1.0 - f), -P_pump_min), -min(P_max, P_pump_max))
+    clamped to [-min(P_max, P_pump_max*(1 - m)), -P_pump_min*(1 + m)], m the margin."""
+    m = PUMP_MARGIN
+    return max(min(P_ref + K_f * (1.0 - f), -P_pump_min * (1 + m)),
+               -min(P_max, P_pump_max * (1 - m)))
 
 
 @pytest.mark.parametrize("f, limits", [
@@ -654,7 +659,7 @@ def test_pump_mode_frequency_step_settles_at_k_f_df_within_the_zone(converter, f
     expected = pump_steady(f, **{k: v for k, v in limits.items()})
     assert P_g == pytest.approx(expected, abs=1e-9)
     assert P_e == P_g
-    assert P_lim == -limits.get("P_pump_min", 0.69)
+    assert P_lim == -(limits.get("P_pump_min", 0.69) * (1 + PUMP_MARGIN))
 
 
 def test_pump_mode_unconnected_limits_bind_nothing_but_the_direction(converter):
@@ -678,8 +683,9 @@ def test_pump_mode_virtual_inertia_lowers_the_absorbed_power_on_a_drop(converter
 
 
 def test_pump_mode_ramp_limit_and_lag_on_a_set_point_step(converter):
-    """-0.7 to -1.0 at 1 s: -1 pu/s (P_rate) to -0.9, then the lag's exponential."""
-    c = converter({**PUMPING, "P_ref": -0.7})
+    """-0.7 to -1.0 at 1 s: -1 pu/s (P_rate) to -0.9, then the lag's exponential
+    (the zone's floor lowered so that -0.7 lies inside it with the margin)."""
+    c = converter({**PUMPING, "P_ref": -0.7, "P_pump_min": 0.6})
     run(c, 1.0)
     c.set("P_ref", -1.0)
     for t, expected in [(1.1, -0.8), (1.2, -0.9), (1.5, -1.0 + 0.1 * math.exp(-3.0))]:

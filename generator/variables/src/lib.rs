@@ -81,6 +81,7 @@ pub const T_FFR_REARM: u32 = 33;
 pub const P_FFR_OUT: u32 = 34;
 pub const P_PUMP_MIN: u32 = 35;
 pub const P_PUMP_MAX: u32 = 36;
+pub const PUMP_MARGIN: u32 = 37;
 
 pub const VARIABLES: &[VarDef] = &[
     real(
@@ -475,5 +476,18 @@ pub const VARIABLES: &[VarDef] = &[
         "Largest power the pump may absorb (pu of P_R, positive; connect to VSHP.P_pump_max): in \
          pump mode (P_ref < 0) P_g stays at or above -min(P_max, P_pump_max); unused in \
          generating mode; the default 1e3 means unconnected",
+    ),
+    real(
+        "pump_margin",
+        PUMP_MARGIN,
+        Parameter,
+        Tunable,
+        Some(0.02),
+        (Some(0.0), Some(1.0)),
+        "1",
+        "Fraction of the pump's zone kept inside it: in pump mode the absorbed power stays \
+         within [P_pump_min*(1 + pump_margin), P_pump_max*(1 - pump_margin)], since the speed \
+         overshoots a little when it settles at a zone limit (the shaft with the waterway's \
+         slow mode) and VSHP stops a run that leaves the zone",
     ),
 ];

@@ -24,14 +24,14 @@ pub const MODEL_STRUCTURE: ModelStructure = ModelStructure {
     derivatives: &[
     ],
     initial_unknowns: &[
-        Dependencies { unknown: "P_g", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent)] },
-        Dependencies { unknown: "P_e", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent)] },
+        Dependencies { unknown: "P_g", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent), ("pump_margin", Dependent)] },
+        Dependencies { unknown: "P_e", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent), ("pump_margin", Dependent)] },
         Dependencies { unknown: "P_star", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent)] },
         Dependencies { unknown: "P_droop", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent)] },
         Dependencies { unknown: "P_inertia", knowns: &[] },
-        Dependencies { unknown: "P_lim", knowns: &[("P_max", Dependent), ("omega_guard", Dependent), ("omega_trip", Dependent), ("omega", Dependent), ("P_turbine", Dependent), ("P_pump_min", Dependent)] },
+        Dependencies { unknown: "P_lim", knowns: &[("P_max", Dependent), ("omega_guard", Dependent), ("omega_trip", Dependent), ("omega", Dependent), ("P_turbine", Dependent), ("P_pump_min", Dependent), ("pump_margin", Dependent)] },
         Dependencies { unknown: "f_m", knowns: &[("f_grid", Dependent)] },
-        Dependencies { unknown: "T_g", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("omega", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent)] },
+        Dependencies { unknown: "T_g", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent), ("omega", Dependent), ("P_pump_min", Dependent), ("P_pump_max", Dependent), ("pump_margin", Dependent)] },
         Dependencies { unknown: "P_sust", knowns: &[("K_f", Dependent), ("dz", Dependent), ("f_grid", Dependent), ("P_ref", Dependent)] },
         Dependencies { unknown: "boost_remaining", knowns: &[("t_boost", Dependent)] },
         Dependencies { unknown: "P_ffr_out", knowns: &[] },

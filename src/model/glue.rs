@@ -136,8 +136,10 @@ impl Hydro {
             Var::P_pump_max => [sim.pump_limits().1, 0.0, 0.0],
             _ => {
                 let (w, rate) = sim.omega_set();
+                // The input moves it only where the governor follows the input.
                 let own = sim.ode.s.speed_reference == SpeedReference::BestEfficiency;
-                [w, if own { 0.0 } else { du.omega_ref }, rate]
+                let follows = !own && !sim.ode.pumping();
+                [w, if follows { du.omega_ref } else { 0.0 }, rate]
             }
         })
     }

@@ -143,10 +143,16 @@ def test_co_simulation_outputs(make_slave, vr, model_description, turbine, shaft
 @pytest.mark.parametrize("turbine", TURBINES)
 def test_model_exchange_outputs_and_derivatives(make_model, vr, model_description, turbine,
                                                 shaft, P_g, penstock):
-    m = make_model()
     integers = {vr["turbine_model"]: turbine, vr["shaft_model"]: shaft}
     if penstock is not None:
         integers[vr["penstock_model"]] = penstock
+    check_model_exchange(make_model(), vr, model_description, integers, P_g,
+                         old_fails=turbine == 1)
+
+
+def check_model_exchange(m, vr, model_description, integers, P_g, old_fails):
+    """Every output and derivative w.r.t. every input and state, near the
+    equilibrium at P_g of the structure `integers`."""
     m.start(values={vr["P_g"]: P_g}, integers=integers)
     nx = model_description.numberOfContinuousStates
     outputs = outputs_of(model_description)
@@ -169,7 +175,7 @@ def test_model_exchange_outputs_and_derivatives(make_model, vr, model_descriptio
     x0[states.index("q_hr")] += 10 * STEP
     m.setContinuousStates((ctypes.c_double * nx)(*x0), nx)
     scale = np.maximum(1.0, np.abs(y()))
-    check_inputs(m, vr, names, y, scale, P_g, old_fails=turbine == 1)
+    check_inputs(m, vr, names, y, scale, P_g, old_fails=old_fails)
     for k, state in enumerate(states):
         exact = m.getDirectionalDerivative(refs, [vr[state]], [1.0])
 
@@ -182,3 +188,34 @@ def test_model_exchange_outputs_and_derivatives(make_model, vr, model_descriptio
         fd, floor = column(exact, at, x0[k], scale)
         at(x0[k])
         assert_close(exact, fd, floor, [f"d{n}/d{state}" for n in names])
+
+
+# Pump mode (docs/model.md §16): the same dual-number path through the pump's
+# characteristic; absorbing 0.8 and 0.95 pu, inside the zone.
+PUMP_POWERS = [-0.8, -0.95]
+
+
+@pytest.mark.parametrize("P_g", PUMP_POWERS)
+@pytest.mark.parametrize("shaft", [1, 2], ids=["internal", "external"])
+def test_co_simulation_outputs_pumping(make_slave, vr, model_description, shaft, P_g):
+    s = make_slave()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setInteger([vr["operating_mode"], vr["shaft_model"]], [2, shaft])
+    s.setReal([vr["P_g"]], [P_g])
+    s.exitInitializationMode()
+    names = outputs_of(model_description)
+    y = lambda: s.getReal([vr[n] for n in names])
+    scale = np.maximum(1.0, np.abs(y()))
+    check_inputs(s, vr, names, y, scale, P_g, old_fails=False)
+
+
+@pytest.mark.parametrize("penstock", [None, RIGID], ids=["default", "rigid"])
+@pytest.mark.parametrize("P_g", PUMP_POWERS)
+@pytest.mark.parametrize("shaft", [1, 2], ids=["internal", "external"])
+def test_model_exchange_outputs_and_derivatives_pumping(make_model, vr, model_description,
+                                                        shaft, P_g, penstock):
+    integers = {vr["operating_mode"]: 2, vr["shaft_model"]: shaft}
+    if penstock is not None:
+        integers[vr["penstock_model"]] = penstock
+    check_model_exchange(make_model(), vr, model_description, integers, P_g, old_fails=False)

@@ -114,6 +114,24 @@ def test_documentation_states_what_the_xml_declares(fmu_path, model_description)
     assert _page_facts(boundary) == declared, "README.md, Behaviour at the FMI boundary"
 
 
+def test_readme_variables_are_the_xmls(model_description):
+    """README.md's "Variables" table lists every variable but the locals, in
+    value-reference order, with the XML's attributes and description."""
+    readme = (ROOT / "README.md").read_text()
+    section = readme.split("## Variables", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("| `")]
+    expected = []
+    for v in model_description.modelVariables:
+        if v.causality == "local":
+            continue
+        cells = [f"`{v.name}`", v.causality, v.variability, v.type, v.unit or "",
+                 "" if v.start is None else str(v.start),
+                 "" if v.min is None else str(v.min), "" if v.max is None else str(v.max),
+                 (v.description or "").replace("|", "\\|")]
+        expected.append("| " + " | ".join(cells) + " |")
+    assert rows == expected
+
+
 @pytest.mark.parametrize("name", ["VSHP", "Generator"])
 def test_documentation_names_the_platforms_the_archive_holds(name):
     """The page's platforms are the archive's binaries/ folders (a native

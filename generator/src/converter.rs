@@ -225,7 +225,12 @@ impl Params {
             // The rating is applied last: it wins over the zone's floor.
             let m = self.pump_margin;
             let p_lim = -(u.P_pump_min * (1.0 + m));
-            (p_lim, p_star.min(p_lim).max(-self.P_max.min(u.P_pump_max * (1.0 - m))))
+            (
+                p_lim,
+                p_star
+                    .min(p_lim)
+                    .max(-self.P_max.min(u.P_pump_max * (1.0 - m))),
+            )
         } else {
             let p_lim = self.P_max.min(self.p_guard(u));
             (p_lim, p_star.max(self.P_min).min(p_lim))

@@ -25,11 +25,11 @@ PENSTOCKS = {"rigid": 1, "travelling_wave": 2, "lumped_tanh": 3}
 ADAPTIVE, RK4 = 1, 2
 
 # Every Real output of docs/model.md §9 (checked against the FMU in
-# `outputs_of`).
+# `outputs_of`); P_pump_min and P_pump_max are pump mode's (§16), 0 here.
 OUTPUTS = [
     "omega", "speed_rpm", "P_m", "P_m_MW", "T_m", "q", "Q", "h", "H", "h_j",
     "x_st", "q_hr", "q_in", "q_t", "h_t", "g", "g_ref", "kappa", "eta_h",
-    "eta_total", "omega_best", "omega_set", "P_avail",
+    "eta_total", "omega_best", "omega_set", "P_avail", "P_pump_min", "P_pump_max",
 ]
 
 

@@ -1,6 +1,7 @@
 //! Items that both the runtime and the build scripts need (a build script's
 //! packaging reads them through its build-dependency on this crate): the
-//! log categories, the checksum of FMU states and the GUID.
+//! log categories, the checksum of FMU states, the GUID and the names of
+//! FMI 3.0's variables beyond the table.
 
 /// The log categories declared in modelDescription.xml, with their
 /// descriptions. Messages with status Warning or worse are always reported;
@@ -54,4 +55,14 @@ pub fn guid_of(text: &str) -> String {
         b >> 48,
         b & 0xffff_ffff_ffff
     )
+}
+
+/// FMI 3.0's independent variable, declared with the value reference after
+/// the table's (the table's own variables are all of FMI 2.0's kinds).
+pub const INDEPENDENT: &str = "time";
+
+/// The name of event indicator `k` (0-based) as FMI 3.0's modelDescription
+/// declares it, after the independent variable: `event_indicator_1` ...
+pub fn event_indicator_name(k: usize) -> String {
+    format!("event_indicator_{}", k + 1)
 }

@@ -1,6 +1,8 @@
 //! The FMI 2.0 state machines of both interfaces: their states, the
 //! functions, and the standard's tables of which function may be called in
-//! which state. The one place these rules live; `instance` applies them.
+//! which state; and where FMI 3.0's state machines differ for the functions
+//! and states this FMU has (`allowed3`). The one place these rules live;
+//! `instance` applies them.
 
 use std::fmt::{self, Display};
 
@@ -233,6 +235,46 @@ pub fn allowed(f: Func, i: Interface, s: State) -> bool {
     }
 }
 
+/// FMI 3.0's state machines (FMI 3.0 sections 2.3, 3.2 and 4.2) for an FMU
+/// without Event Mode in Co-Simulation, clocks or Configuration Mode: FMI
+/// 2.0's table but where FMI 3.0 allows or forbids otherwise. The states map
+/// one to one (StepComplete is Step Mode; StepFailed is Step Mode after
+/// terminateSimulation, where only fmi3Terminate goes on; Error is FMI 3.0's
+/// Terminated after fmi3Error, which allows what Terminated allows).
+pub fn allowed3(f: Func, i: Interface, s: State) -> bool {
+    use Func::*;
+    use State::*;
+    let me = i == Interface::ModelExchange;
+    match f {
+        // Instantiated: the start values (`instance` refuses a variable
+        // without one).
+        GetReal | GetInteger | GetOther(_) => s == Instantiated || allowed(f, i, s),
+        // Only from Continuous-Time Mode (Co-Simulation's Step Mode needs
+        // eventModeUsed, which this FMU refuses), so not again in Event Mode.
+        EnterEventMode => me && s == ContinuousTimeMode,
+        // Continuous-Time Mode only: Event Mode keeps the time of the event.
+        SetTime => me && s == ContinuousTimeMode,
+        // Initialization Mode too, as the continuous states.
+        GetDerivatives => me && (s == InitializationMode || allowed(f, i, s)),
+        // From Initialization Mode on, not before (the states are not known).
+        GetNominalsOfContinuousStates => {
+            me && matches!(
+                s,
+                InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+            )
+        }
+        _ => allowed(f, i, s),
+    }
+}
+
+/// The table of `version`.
+pub(crate) fn allowed_in(version: Version, f: Func, i: Interface, s: State) -> bool {
+    match version {
+        Version::Fmi2 => allowed(f, i, s),
+        Version::Fmi3 => allowed3(f, i, s),
+    }
+}
+
 /// May the host set `v` in state `s`? (FMI 2.0 section 3.2.3 footnotes 1-4
 /// and section 4.2.4 footnotes 1-3.) In Continuous-Time Mode only continuous
 /// inputs; tunable parameters between steps and in Event Mode.
@@ -318,6 +360,86 @@ mod tests {
         assert!(me(SetReal, ContinuousTimeMode) && !me(SetInteger, ContinuousTimeMode));
         assert!(me(GetDirectionalDerivative, ContinuousTimeMode));
         assert!(!me(GetDirectionalDerivative, Instantiated));
+    }
+
+    /// Each call where FMI 3.0 differs from FMI 2.0, both ways, and that
+    /// everything else is FMI 2.0's table.
+    #[test]
+    fn fmi3_differs_from_fmi2_only_where_its_standard_does() {
+        use Func::*;
+        use Interface::*;
+        use State::*;
+        let mut differences = vec![
+            (EnterEventMode, ModelExchange, EventMode, false),
+            (SetTime, ModelExchange, EventMode, false),
+            (GetDerivatives, ModelExchange, InitializationMode, true),
+            (
+                GetNominalsOfContinuousStates,
+                ModelExchange,
+                InitializationMode,
+                true,
+            ),
+            (
+                GetNominalsOfContinuousStates,
+                ModelExchange,
+                Instantiated,
+                false,
+            ),
+        ];
+        for f in [GetReal, GetInteger, GetOther("Boolean")] {
+            for i in [CoSimulation, ModelExchange] {
+                differences.push((f, i, Instantiated, true));
+            }
+        }
+        for &(f, i, s, fmi3) in &differences {
+            assert_eq!(allowed3(f, i, s), fmi3, "{f} {i} {s:?} in FMI 3.0");
+            assert_eq!(allowed(f, i, s), !fmi3, "{f} {i} {s:?} in FMI 2.0");
+        }
+        let all = [
+            SetDebugLogging,
+            FreeInstance,
+            SetupExperiment,
+            EnterInitializationMode,
+            ExitInitializationMode,
+            Terminate,
+            Reset,
+            GetReal,
+            GetInteger,
+            SetReal,
+            SetInteger,
+            GetFMUstate,
+            SetFMUstate,
+            DoStep,
+            GetDirectionalDerivative,
+            GetRealOutputDerivatives,
+            EnterEventMode,
+            NewDiscreteStates,
+            EnterContinuousTimeMode,
+            CompletedIntegratorStep,
+            SetTime,
+            SetContinuousStates,
+            GetEventIndicators,
+            GetContinuousStates,
+            GetDerivatives,
+            GetNominalsOfContinuousStates,
+            GetNumberOfContinuousStates,
+            GetNumberOfEventIndicators,
+            GetOther("Boolean"),
+            Unsupported("EnterStepMode"),
+        ];
+        let mut n = 0;
+        for f in all {
+            for i in [CoSimulation, ModelExchange] {
+                for s in State::ALL {
+                    let listed = differences.iter().any(|d| (d.0, d.1, d.2) == (f, i, s));
+                    if !listed {
+                        assert_eq!(allowed3(f, i, s), allowed(f, i, s), "{f} {i} {s:?}");
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, all.len() * 2 * State::ALL.len() - differences.len());
     }
 
     #[test]

@@ -1,8 +1,11 @@
-//! The FMI version an instance was created through, which decides only how
-//! its messages name functions, states and types: the instance, its checks
-//! and its state table are the same for both (an FMI 3.0 Co-Simulation
-//! instance without Event Mode has FMI 2.0's states, StepMode being
-//! StepComplete), so `fmi2` and `fmi3` are thin ABIs over one core.
+//! The FMI version an instance was created through, which decides how its
+//! messages name functions, states and types, which of the two standards'
+//! state tables applies (`state_machine::allowed_in`: the states are the
+//! same, an FMI 3.0 Co-Simulation instance without Event Mode having FMI
+//! 2.0's, StepMode being StepComplete) and whether FMI 3.0's variables
+//! beyond the table (`time`, the event indicators) exist; the instance and
+//! its checks are otherwise one, so `fmi2` and `fmi3` are thin ABIs over one
+//! core.
 
 use crate::state_machine::{Func, State};
 
@@ -26,6 +29,7 @@ impl Version {
         match (self, s) {
             (Version::Fmi3, State::StepComplete) => "StepMode".into(),
             (Version::Fmi3, State::StepFailed) => "StepMode (after terminateSimulation)".into(),
+            (Version::Fmi3, State::Error) => "Terminated (after fmi3Error)".into(),
             _ => format!("{s:?}"),
         }
     }

@@ -388,3 +388,67 @@ fn fmi3_refuses_a_wrong_token_and_model_exchange() {
          modelDescription.xml)"
     );
 }
+
+/// FMI 3.0: start values before initialisation, the independent variable
+/// `time` after the table's variables (value reference 3), and no event
+/// indicators (the lag offers no Model Exchange).
+#[test]
+fn fmi3_gets_start_values_and_time_which_fmi2_does_not() {
+    const TIME: u32 = VARIABLES.len() as u32;
+    let c3 = instantiate3(Lag::GUID);
+    let c2 = instantiate(fmi2CoSimulation);
+    unsafe {
+        let mut v = [f64::NAN; 2];
+        assert_eq!(
+            fmi3GetFloat64(c3, [T, U].as_ptr(), 2, v.as_mut_ptr(), 2),
+            OK
+        );
+        assert_eq!(v, [1.0, 0.0], "the table's start values");
+        assert_eq!(fmi2GetReal(c2, &T, 1, &mut v[0]), ERROR);
+        assert!(last_message().starts_with("fmi2GetReal: not allowed in state Instantiated"));
+        assert_eq!(fmi3GetFloat64(c3, &Y, 1, &mut v[0], 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetFloat64: y refused in state Instantiated: before \
+             fmi3EnterInitializationMode only variables with a start value can be got, and y \
+             has none"
+        );
+        assert_eq!(fmi3Reset(c3), OK);
+        assert_eq!(
+            fmi3EnterInitializationMode(c3, false, 0.0, 0.5, false, 0.0),
+            OK
+        );
+        assert_eq!(fmi3ExitInitializationMode(c3), OK);
+        let (mut flags, mut last) = ([false; 3], 0.0);
+        let time = || {
+            let mut t = f64::NAN;
+            assert_eq!(fmi3GetFloat64(c3, &TIME, 1, &mut t, 1), OK);
+            t
+        };
+        assert_eq!(time(), 0.5, "startTime");
+        for k in 0..2 {
+            let [a, b, e] = &mut flags;
+            let t = 0.5 + 0.25 * f64::from(k);
+            assert_eq!(fmi3DoStep(c3, t, 0.25, true, a, b, e, &mut last), OK);
+        }
+        assert_eq!(time(), 1.0, "after two steps of 0.25");
+        let mut i = 0;
+        assert_eq!(fmi3GetInt32(c3, &TIME, 1, &mut i, 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetInt32: value reference 3 (time) is of type Real, not Integer"
+        );
+        assert_eq!(fmi3Reset(c3), OK);
+        assert_eq!(fmi3GetFloat64(c3, &(TIME + 1), 1, &mut v[0], 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetFloat64: unknown value reference 4 (no Real variable has it)"
+        );
+        assert_eq!(fmi3Reset(c3), OK);
+        assert_eq!(fmi3SetFloat64(c3, &TIME, 1, &2.0, 1), ERROR);
+        assert!(last_message()
+            .starts_with("fmi3SetFloat64: time = 2 refused: time is the independent variable"));
+        fmi2FreeInstance(c2);
+        fmi3FreeInstance(c3);
+    }
+}

@@ -4,14 +4,18 @@
 //! in Event Mode. Two fixed-step Euler hosts drive it through the exported
 //! C functions: one ignores the events and is warned once; one detects the
 //! sign change at a completed step, locates it by bisection (setting time
-//! and states back and forth) and enters Event Mode there, and is not.
+//! and states back and forth) and enters Event Mode there, and is not. Each
+//! host runs through FMI 2.0 and through FMI 3.0, whose warning names FMI
+//! 3.0's functions. Also FMI 3.0's Model Exchange where its state machine
+//! differs from FMI 2.0's, and its variables beyond the table: `time` and
+//! `event_indicator_1`.
 
 mod common;
 
-use std::ffi::CString;
+use std::ffi::{c_void, CString};
 use std::ptr;
 
-use common::{callbacks, last_message, messages};
+use common::{callbacks, last_message, logger3, messages};
 use fmi2_export::codec::{Reader, Writer};
 use fmi2_export::fmi2::{fmi2Component, fmi2EventInfo, fmi2ModelExchange, fmi2Status};
 use fmi2_export::model::{FmuModel, Phase, StepStatus};
@@ -134,34 +138,32 @@ impl Tank {
 #[allow(unsafe_code)]
 mod exports {
     fmi2_export::export_fmi2!(super::Tank);
+    fmi2_export::export_fmi3!(super::Tank);
 }
 use exports::*;
 
 const OK: fmi2Status = 0;
 const WARNING: fmi2Status = 1;
+const ERROR: fmi2Status = 3;
 
-/// Instantiated and in Continuous-Time Mode at t = 0.
-fn running() -> fmi2Component {
-    let name = CString::new("tank").unwrap();
-    let guid = CString::new(Tank::GUID).unwrap();
-    unsafe {
-        let c = fmi2Instantiate(
-            name.as_ptr(),
-            fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            callbacks(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
-        event_iteration(c);
-        c
-    }
+/// What the Euler host calls, through one of the two ABIs.
+trait Abi {
+    /// The prefix of the function names its messages use.
+    const PREFIX: &'static str;
+    /// Instantiated and in Continuous-Time Mode at t = 0.
+    fn running() -> *mut c_void;
+    /// The state, the event indicator and the derivative.
+    unsafe fn x_z_dx(c: *mut c_void) -> (f64, f64, f64);
+    /// Time and state set as a host does at a step's end or a trial point.
+    unsafe fn set(c: *mut c_void, t: f64, x: f64);
+    unsafe fn completed(c: *mut c_void);
+    /// Event Mode, the event iteration, back to Continuous-Time Mode.
+    unsafe fn handle_event(c: *mut c_void);
+    unsafe fn free(c: *mut c_void);
 }
+
+struct Fmi2;
+struct Fmi3;
 
 unsafe fn event_iteration(c: fmi2Component) {
     let mut info = fmi2EventInfo {
@@ -178,66 +180,174 @@ unsafe fn event_iteration(c: fmi2Component) {
     }
 }
 
-unsafe fn x_and_z(c: fmi2Component) -> (f64, f64) {
-    let (mut x, mut z) = (0.0, 0.0);
-    unsafe {
-        assert_eq!(fmi2GetContinuousStates(c, &mut x, 1), OK);
-        assert_eq!(fmi2GetEventIndicators(c, &mut z, 1), OK);
+impl Abi for Fmi2 {
+    const PREFIX: &'static str = "fmi2";
+    fn running() -> *mut c_void {
+        let name = CString::new("tank").unwrap();
+        let guid = CString::new(Tank::GUID).unwrap();
+        unsafe {
+            let c = fmi2Instantiate(
+                name.as_ptr(),
+                fmi2ModelExchange,
+                guid.as_ptr(),
+                ptr::null(),
+                callbacks(),
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK);
+            event_iteration(c);
+            c
+        }
     }
-    (x, z)
+    unsafe fn x_z_dx(c: *mut c_void) -> (f64, f64, f64) {
+        let (mut x, mut z, mut dx) = (0.0, 0.0, 0.0);
+        unsafe {
+            assert_eq!(fmi2GetContinuousStates(c, &mut x, 1), OK);
+            assert_eq!(fmi2GetEventIndicators(c, &mut z, 1), OK);
+            assert_eq!(fmi2GetDerivatives(c, &mut dx, 1), OK);
+        }
+        (x, z, dx)
+    }
+    unsafe fn set(c: *mut c_void, t: f64, x: f64) {
+        unsafe {
+            assert_eq!(fmi2SetTime(c, t), OK);
+            assert_eq!(fmi2SetContinuousStates(c, &x, 1), OK);
+        }
+    }
+    unsafe fn completed(c: *mut c_void) {
+        let (mut enter, mut terminate) = (1, 1);
+        let status = unsafe { fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate) };
+        // The warning is logged; the call itself succeeds.
+        assert_eq!((status, enter, terminate), (OK, 0, 0));
+    }
+    unsafe fn handle_event(c: *mut c_void) {
+        unsafe {
+            assert_eq!(fmi2EnterEventMode(c), OK);
+            event_iteration(c);
+        }
+    }
+    unsafe fn free(c: *mut c_void) {
+        unsafe { fmi2FreeInstance(c) }
+    }
 }
 
-/// Time and state set as a host does at a step's end or a trial point.
-unsafe fn set(c: fmi2Component, t: f64, x: f64) {
-    unsafe {
-        assert_eq!(fmi2SetTime(c, t), OK);
-        assert_eq!(fmi2SetContinuousStates(c, &x, 1), OK);
-    }
+/// An FMI 3.0 Model Exchange instance, instantiated.
+fn instantiate3() -> *mut c_void {
+    let name = CString::new("tank3").unwrap();
+    let token = CString::new(Tank::GUID).unwrap();
+    let c = unsafe {
+        fmi3InstantiateModelExchange(
+            name.as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            Some(logger3),
+        )
+    };
+    assert!(!c.is_null());
+    c
 }
 
-unsafe fn completed(c: fmi2Component) {
-    let (mut enter, mut terminate) = (1, 1);
-    let status = unsafe { fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate) };
-    // The warning is logged; the call itself succeeds.
-    assert_eq!((status, enter, terminate), (OK, 0, 0));
+unsafe fn update_discrete_states3(c: *mut c_void) {
+    let mut flags = [true; 5];
+    let mut next = 0.0;
+    let [a, b, d, e, g] = &mut flags;
+    unsafe {
+        assert_eq!(fmi3UpdateDiscreteStates(c, a, b, d, e, g, &mut next), OK);
+    }
+    assert_eq!(
+        flags[..2],
+        [false, false],
+        "no further iteration, no termination"
+    );
+}
+
+impl Abi for Fmi3 {
+    const PREFIX: &'static str = "fmi3";
+    fn running() -> *mut c_void {
+        let c = instantiate3();
+        unsafe {
+            assert_eq!(
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                OK
+            );
+            assert_eq!(fmi3ExitInitializationMode(c), OK);
+            update_discrete_states3(c);
+            assert_eq!(fmi3EnterContinuousTimeMode(c), OK);
+        }
+        c
+    }
+    unsafe fn x_z_dx(c: *mut c_void) -> (f64, f64, f64) {
+        let (mut x, mut z, mut dx) = (0.0, 0.0, 0.0);
+        unsafe {
+            assert_eq!(fmi3GetContinuousStates(c, &mut x, 1), OK);
+            assert_eq!(fmi3GetEventIndicators(c, &mut z, 1), OK);
+            assert_eq!(fmi3GetContinuousStateDerivatives(c, &mut dx, 1), OK);
+        }
+        (x, z, dx)
+    }
+    unsafe fn set(c: *mut c_void, t: f64, x: f64) {
+        unsafe {
+            assert_eq!(fmi3SetTime(c, t), OK);
+            assert_eq!(fmi3SetContinuousStates(c, &x, 1), OK);
+        }
+    }
+    unsafe fn completed(c: *mut c_void) {
+        let (mut enter, mut terminate) = (true, true);
+        let status = unsafe { fmi3CompletedIntegratorStep(c, true, &mut enter, &mut terminate) };
+        assert_eq!((status, enter, terminate), (OK, false, false));
+    }
+    unsafe fn handle_event(c: *mut c_void) {
+        unsafe {
+            assert_eq!(fmi3EnterEventMode(c), OK);
+            update_discrete_states3(c);
+            assert_eq!(fmi3EnterContinuousTimeMode(c), OK);
+        }
+    }
+    unsafe fn free(c: *mut c_void) {
+        unsafe { fmi3FreeInstance(c) }
+    }
 }
 
 /// Forward Euler to t = 1, handling the state events or not; the final x.
-fn euler(handle_events: bool) -> f64 {
-    let c = running();
+fn euler<A: Abi>(handle_events: bool) -> f64 {
+    let c = A::running();
     let mut t = 0.0;
     unsafe {
         for n in 1..=10 {
-            let (x0, z0) = x_and_z(c);
-            let mut dx = 0.0;
-            assert_eq!(fmi2GetDerivatives(c, &mut dx, 1), OK);
+            let (x0, z0, dx) = A::x_z_dx(c);
             let t0 = t;
             t = n as f64 * H;
-            set(c, t, x0 + H * dx);
-            completed(c);
-            let (_, z) = x_and_z(c);
+            A::set(c, t, x0 + H * dx);
+            A::completed(c);
+            let (_, z, _) = A::x_z_dx(c);
             if handle_events && (z0 > 0.0) != (z > 0.0) {
                 // Bisection on the step's line, back and forth across the root.
                 let (mut lo, mut hi) = (t0, t);
                 for _ in 0..20 {
                     let mid = 0.5 * (lo + hi);
-                    set(c, mid, x0 + (mid - t0) * dx);
-                    if (x_and_z(c).1 > 0.0) == (z0 > 0.0) {
+                    A::set(c, mid, x0 + (mid - t0) * dx);
+                    if (A::x_z_dx(c).1 > 0.0) == (z0 > 0.0) {
                         lo = mid;
                     } else {
                         hi = mid;
                     }
                 }
                 // The step cut at the event is completed too (back in time).
-                set(c, hi, x0 + (hi - t0) * dx);
-                completed(c);
-                assert_eq!(fmi2EnterEventMode(c), OK);
-                event_iteration(c);
+                A::set(c, hi, x0 + (hi - t0) * dx);
+                A::completed(c);
+                A::handle_event(c);
                 t = hi;
             }
         }
-        let x = x_and_z(c).0;
-        fmi2FreeInstance(c);
+        let x = A::x_z_dx(c).0;
+        A::free(c);
         x
     }
 }
@@ -250,26 +360,181 @@ fn warnings() -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn a_host_that_steps_over_a_state_event_is_warned_once() {
-    let x = euler(false);
+/// The ignoring host's one warning, naming the ABI's own functions.
+fn ignoring_host_is_warned_once<A: Abi>() {
+    let x = euler::<A>(false);
     assert!(x < 0.1, "the level was not stopped: x = {x}");
     let warnings = warnings();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     let w = &warnings[0];
+    let p = A::PREFIX;
+    let update = match p {
+        "fmi2" => "fmi2NewDiscreteStates",
+        _ => "fmi3UpdateDiscreteStates",
+    };
     for words in [
-        "fmi2CompletedIntegratorStep: event indicator 0 (the level reaching 0.45) changed sign",
-        "between t = 0.5 s and t = 0.6",
-        "without fmi2EnterEventMode: this host does not handle state events",
+        format!(
+            "{p}CompletedIntegratorStep: event indicator 0 (the level reaching 0.45) changed sign"
+        ),
+        "between t = 0.5 s and t = 0.6".into(),
+        format!("without {p}EnterEventMode: this host does not handle state events"),
+        format!("call {p}EnterEventMode and {update} there"),
     ] {
-        assert!(w.contains(words), "{words:?} not in {w:?}");
+        assert!(w.contains(&words), "{words:?} not in {w:?}");
     }
+    let other = if p == "fmi2" { "fmi3" } else { "fmi2" };
+    assert!(!w.contains(other), "{other} named in {w:?}");
     assert_eq!(&last_message(), w, "nothing after it: once per instance");
 }
 
 #[test]
+fn a_host_that_steps_over_a_state_event_is_warned_once() {
+    ignoring_host_is_warned_once::<Fmi2>();
+}
+
+#[test]
+fn an_fmi3_host_that_steps_over_a_state_event_is_warned_in_fmi3_names() {
+    ignoring_host_is_warned_once::<Fmi3>();
+}
+
+#[test]
 fn a_host_that_locates_and_enters_event_mode_is_not() {
-    let x = euler(true);
-    assert!((x - LEVEL).abs() < 1e-6, "stopped at the level: x = {x}");
+    for x in [euler::<Fmi2>(true), euler::<Fmi3>(true)] {
+        assert!((x - LEVEL).abs() < 1e-6, "stopped at the level: x = {x}");
+    }
     assert_eq!(warnings(), Vec::<String>::new());
+}
+
+/// Value references of FMI 3.0's variables beyond the table.
+const TIME: u32 = VARIABLES.len() as u32;
+const INDICATOR: u32 = TIME + 1;
+
+unsafe fn get3(c: *mut c_void, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+    let mut out = vec![f64::NAN; vrs.len()];
+    let status = unsafe { fmi3GetFloat64(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), vrs.len()) };
+    (status, out)
+}
+
+#[test]
+fn fmi3_gets_time_and_the_event_indicator_and_refuses_to_set_them() {
+    let c = Fmi3::running();
+    unsafe {
+        Fmi3::set(c, 0.3, 0.7);
+        let (status, v) = get3(c, &[TIME, INDICATOR, 0]);
+        assert_eq!(status, OK);
+        assert_eq!(v, [0.3, 0.7 - LEVEL, 0.7], "time, x - 0.45 and x");
+        let mut z = 0.0;
+        assert_eq!(fmi3GetEventIndicators(c, &mut z, 1), OK);
+        assert_eq!(v[1].to_bits(), z.to_bits());
+        assert_eq!(get3(c, &[INDICATOR + 1]).0, ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetFloat64: unknown value reference 4 (no Real variable has it)"
+        );
+        assert_eq!(fmi3Reset(c), OK);
+        assert_eq!(fmi3SetFloat64(c, &TIME, 1, &2.0, 1), ERROR);
+        assert!(last_message().starts_with(
+            "fmi3SetFloat64: time = 2 refused: time is the independent variable: its value \
+             comes from fmi3EnterInitializationMode's startTime"
+        ));
+        assert_eq!(fmi3Reset(c), OK);
+        assert_eq!(fmi3SetFloat64(c, &INDICATOR, 1, &0.5, 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3SetFloat64: event_indicator_1 = 0.5 refused: event_indicator_1 is a local \
+             variable that the FMU computes (event indicator 1 at the current time and states, \
+             as fmi3GetEventIndicators gives it), so it cannot be set"
+        );
+        // Before initialisation only start values: time has none.
+        assert_eq!(fmi3Reset(c), OK);
+        assert_eq!(get3(c, &[TIME]).0, ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetFloat64: time refused in state Instantiated: before \
+             fmi3EnterInitializationMode only variables with a start value can be got, and time \
+             has none"
+        );
+        fmi3FreeInstance(c);
+    }
+    // FMI 2.0 has no variables there.
+    let c = Fmi2::running();
+    unsafe {
+        assert_eq!(fmi2GetReal(c, &TIME, 1, &mut 0.0), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi2GetReal: unknown value reference 2 (no Real variable has it)"
+        );
+        fmi2FreeInstance(c);
+    }
+}
+
+/// Each call of Model Exchange where FMI 3.0's state machine differs from
+/// FMI 2.0's, through both ABIs.
+#[test]
+fn fmi3_model_exchange_follows_its_own_state_machine() {
+    let c3 = instantiate3();
+    let c2 = {
+        let c = Fmi2::running();
+        unsafe { assert_eq!(fmi2Reset(c), OK) };
+        c
+    };
+    let mut v = 0.0;
+    unsafe {
+        // Instantiated: the nominals only from Initialization Mode on.
+        assert_eq!(fmi3GetNominalsOfContinuousStates(c3, &mut v, 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3GetNominalsOfContinuousStates: not allowed in state Instantiated (Model \
+             Exchange)"
+        );
+        assert_eq!(fmi2GetNominalsOfContinuousStates(c2, &mut v, 1), OK);
+        assert_eq!(fmi3Reset(c3), OK);
+        // Initialization Mode: derivatives and nominals.
+        assert_eq!(
+            fmi3EnterInitializationMode(c3, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!(fmi2SetupExperiment(c2, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c2), OK);
+        assert_eq!(fmi3GetContinuousStateDerivatives(c3, &mut v, 1), OK);
+        assert_eq!(v, -1.0, "the level falls at rate 1");
+        assert_eq!(fmi3GetNominalsOfContinuousStates(c3, &mut v, 1), OK);
+        assert_eq!(v, 1.0);
+        assert_eq!(fmi2GetDerivatives(c2, &mut v, 1), ERROR);
+        assert!(last_message()
+            .starts_with("fmi2GetDerivatives: not allowed in state InitializationMode"));
+        // Event Mode: neither EnterEventMode again nor SetTime.
+        assert_eq!(fmi3ExitInitializationMode(c3), OK);
+        assert_eq!(fmi3EnterEventMode(c3), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3EnterEventMode: not allowed in state EventMode (Model Exchange)"
+        );
+        fmi2FreeInstance(c2);
+        let c2 = Fmi2::running();
+        assert_eq!(fmi2EnterEventMode(c2), OK);
+        assert_eq!(
+            fmi2EnterEventMode(c2),
+            OK,
+            "FMI 2.0 allows it in Event Mode"
+        );
+        assert_eq!(fmi2SetTime(c2, 0.0), OK);
+        fmi3FreeInstance(c3);
+        let c3 = Fmi3::running();
+        assert_eq!(fmi3EnterEventMode(c3), OK);
+        assert_eq!(fmi3SetTime(c3, 0.0), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3SetTime: not allowed in state EventMode (Model Exchange)"
+        );
+        // fmi3Error leaves FMI 3.0's Terminated, named so.
+        assert_eq!(fmi3EnterContinuousTimeMode(c3), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3EnterContinuousTimeMode: not allowed in state Terminated (after fmi3Error) \
+             (Model Exchange)"
+        );
+        fmi2FreeInstance(c2);
+        fmi3FreeInstance(c3);
+    }
 }

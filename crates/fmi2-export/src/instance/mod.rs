@@ -28,7 +28,7 @@ pub(crate) use values::Scalar;
 use crate::fmu_state::Sim;
 use crate::logging::{LogSink, Logging};
 use crate::model::FmuModel;
-use crate::state_machine::{allowed, Func, Interface, State, Status};
+use crate::state_machine::{allowed_in, Func, Interface, State, Status};
 use crate::vardef::VarDef;
 pub(crate) use crate::version::Version;
 
@@ -133,7 +133,8 @@ impl<M: FmuModel> Instance<M> {
     /// The state-machine check, run once per call where it enters
     /// (`fmi2::entry::with`), before any of the methods below.
     pub(crate) fn enter(&mut self, f: Func) -> Result<(), Refused> {
-        let (i, state) = (self.sim.interface, self.sim.state);
+        let (i, state, version) = (self.sim.interface, self.sim.state, self.version);
+        let allowed = |f, i, s| allowed_in(version, f, i, s);
         if allowed(f, i, state) {
             return Ok(());
         }

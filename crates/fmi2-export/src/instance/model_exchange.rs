@@ -16,7 +16,8 @@ pub struct EventInfo {
 }
 
 /// Watches for the state events a host steps over: a sign change of an
-/// event indicator that the host does not follow with fmi2EnterEventMode.
+/// event indicator that the host does not follow with fmi2EnterEventMode
+/// (fmi3EnterEventMode: the warning names the instance's own functions).
 /// The model's discrete state is then never updated, so its results are
 /// silently wrong; the first such change is logged as a warning.
 ///
@@ -112,7 +113,9 @@ impl<M: FmuModel> Instance<M> {
     /// message explains. A warning status would also stop hosts that treat
     /// anything but fmi2OK as failure, on a message they may not show.
     fn warn_missed_event(&self, c: SignChange, t: f64) {
-        let f = Func::CompletedIntegratorStep;
+        let f = self.name(Func::CompletedIntegratorStep);
+        let enter = self.name(Func::EnterEventMode);
+        let update = self.name(Func::NewDiscreteStates);
         let SignChange { k, from, to } = c;
         let what = match self.sim.model.event_indicator_meaning(k) {
             Some(meaning) => format!("event indicator {k} ({meaning})"),
@@ -122,12 +125,12 @@ impl<M: FmuModel> Instance<M> {
             Status::Warning,
             &format!(
                 "{f}: {what} changed sign between t = {from} s and t = {to} s, and the step to \
-                 t = {t} s was completed without fmi2EnterEventMode: this host does not handle \
-                 state events. The model's switches at them are not made (neither this one nor \
-                 any later one, which is not reported again), so its results can be wrong from \
-                 here on. Locate each sign change and call fmi2EnterEventMode and \
-                 fmi2NewDiscreteStates there, as a host with event handling does, or use the \
-                 FMU's Co-Simulation, which handles its events itself."
+                 t = {t} s was completed without {enter}: this host does not handle state \
+                 events. The model's switches at them are not made (neither this one nor any \
+                 later one, which is not reported again), so its results can be wrong from here \
+                 on. Locate each sign change and call {enter} and {update} there, as a host with \
+                 event handling does, or use the FMU's Co-Simulation, which handles its events \
+                 itself."
             ),
         );
     }
@@ -210,9 +213,10 @@ impl<M: FmuModel> Instance<M> {
             Ok(Some(reason)) => {
                 *terminate = true;
                 let t = self.sim.time;
+                let name = self.name(f);
                 self.logging.log(
                     Status::Warning,
-                    &format!("{f}: terminateSimulation at t = {t}: {reason}"),
+                    &format!("{name}: terminateSimulation at t = {t}: {reason}"),
                 );
                 Status::Warning
             }

@@ -1,13 +1,15 @@
 //! Getting and setting values, with the layer's checks of each value
 //! reference (type, causality and variability in this state, NaN/Inf,
 //! declared range), and the directional derivatives, whose knowns and
-//! unknowns are checked the same way.
+//! unknowns are checked the same way. An FMI 3.0 instance also serves the
+//! variables its modelDescription declares beyond the table (`Beyond`).
 
 use std::fmt::Display;
 
-use super::{Instance, Refused};
+use super::{Instance, Refused, Version};
+use crate::build_shared::{event_indicator_name, INDEPENDENT};
 use crate::model::{FmuModel, Phase};
-use crate::state_machine::{phase, settable, Func, Interface, Status};
+use crate::state_machine::{phase, settable, Func, Interface, State, Status};
 use crate::vardef::{Causality, Kind, VarDef};
 
 /// The FMI scalar types that have variables here, so that getters and setters
@@ -15,6 +17,8 @@ use crate::vardef::{Causality, Kind, VarDef};
 pub trait Scalar: Copy + Display + Default {
     const KIND: Kind;
     fn as_f64(self) -> f64;
+    /// A Real as this type: `None` for a type that is not Real.
+    fn from_real(x: f64) -> Option<Self>;
     fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String>;
     fn set<M: FmuModel>(model: &mut M, vr: u32, value: Self, phase: Phase) -> Result<(), String>;
 }
@@ -23,6 +27,9 @@ impl Scalar for f64 {
     const KIND: Kind = Kind::Real;
     fn as_f64(self) -> f64 {
         self
+    }
+    fn from_real(x: f64) -> Option<Self> {
+        Some(x)
     }
     fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String> {
         model.get_real(vr)
@@ -36,6 +43,9 @@ impl Scalar for i32 {
     const KIND: Kind = Kind::Integer;
     fn as_f64(self) -> f64 {
         f64::from(self)
+    }
+    fn from_real(_: f64) -> Option<Self> {
+        None
     }
     fn get<M: FmuModel>(model: &mut M, vr: u32) -> Result<Self, String> {
         model.get_integer(vr)
@@ -60,7 +70,110 @@ pub(super) fn causality_name(v: &VarDef) -> &'static str {
     }
 }
 
+/// FMI 3.0's variables beyond the table, which its modelDescription
+/// declares (fmu-pack's `xml3`): the independent variable at the value
+/// reference after the table's, then, for a model that offers Model
+/// Exchange, its event indicators. Real, and never settable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Beyond {
+    Time,
+    /// Event indicator `k` (0-based).
+    EventIndicator(usize),
+}
+
+impl Beyond {
+    fn name(self) -> String {
+        match self {
+            Beyond::Time => INDEPENDENT.into(),
+            Beyond::EventIndicator(k) => event_indicator_name(k),
+        }
+    }
+}
+
 impl<M: FmuModel> Instance<M> {
+    /// The variable beyond the table that `vr` is, in an FMI 3.0 instance.
+    pub(super) fn beyond(&self, vr: u32) -> Option<Beyond> {
+        if self.version != Version::Fmi3 {
+            return None;
+        }
+        let k = (vr as usize).checked_sub(M::VARIABLES.len())?;
+        let indicators = if M::MODEL_EXCHANGE {
+            M::EVENT_INDICATORS
+        } else {
+            0
+        };
+        match k {
+            0 => Some(Beyond::Time),
+            k if k <= indicators => Some(Beyond::EventIndicator(k - 1)),
+            _ => None,
+        }
+    }
+
+    /// The value of `b` now: the instance's time (as the Reference-FMUs
+    /// give it), or the event indicator at the current time and states, as
+    /// fmi3GetEventIndicators computes it.
+    fn get_beyond<T: Scalar>(&mut self, f: Func, vr: u32, b: Beyond) -> Result<T, Refused> {
+        let name = b.name();
+        if T::KIND != Kind::Real {
+            return Err(self.fail(
+                f,
+                format_args!(
+                    "value reference {vr} ({name}) is of type Real, not {:?}",
+                    T::KIND
+                ),
+            ));
+        }
+        if self.sim.state == State::Instantiated {
+            return Err(self.no_start_value(f, &name));
+        }
+        let value = match b {
+            Beyond::Time => Ok(self.sim.time),
+            Beyond::EventIndicator(k) => {
+                let mut z = vec![0.0; M::EVENT_INDICATORS];
+                self.sim.model.get_event_indicators(&mut z).map(|()| z[k])
+            }
+        };
+        match value.map(T::from_real) {
+            Ok(Some(x)) => Ok(x),
+            Ok(None) => Err(self.fail(f, format_args!("{name} is not of type {:?}", T::KIND))),
+            Err(message) => Err(self.fail(f, format_args!("{name}: {message}"))),
+        }
+    }
+
+    /// FMI 3.0 lets a host get start values before initialisation, so only
+    /// those of variables that have one.
+    fn no_start_value(&mut self, f: Func, name: &str) -> Refused {
+        let enter = self.name(Func::SetupExperiment);
+        self.fail(
+            f,
+            format_args!(
+                "{name} refused in state Instantiated: before {enter} only variables with a \
+                 start value can be got, and {name} has none"
+            ),
+        )
+    }
+
+    /// Setting a variable beyond the table, which is never allowed.
+    fn refuse_beyond(&mut self, f: Func, b: Beyond, x: impl Display) -> Refused {
+        let why = match b {
+            Beyond::Time => format!(
+                "time is the independent variable: its value comes from {}'s startTime, {} \
+                 (Co-Simulation) and {} (Model Exchange), not from a setter",
+                self.name(Func::SetupExperiment),
+                self.name(Func::DoStep),
+                self.name(Func::SetTime)
+            ),
+            Beyond::EventIndicator(k) => format!(
+                "{} is a local variable that the FMU computes (event indicator {} at the current \
+                 time and states, as {} gives it), so it cannot be set",
+                b.name(),
+                k + 1,
+                self.name(Func::GetEventIndicators)
+            ),
+        };
+        self.fail(f, format_args!("{} = {x} refused: {why}", b.name()))
+    }
+
     /// The table row of `vr`, if it is a variable of type `kind`.
     pub(super) fn lookup(
         &mut self,
@@ -77,19 +190,35 @@ impl<M: FmuModel> Instance<M> {
                     v.name, v.kind
                 ),
             )),
-            None => Err(self.fail(
-                f,
-                format_args!("unknown value reference {vr} (no {kind:?} variable has it)"),
-            )),
+            None => {
+                let message = match self.beyond(vr) {
+                    Some(b) => format!(
+                        "value reference {vr} is {}, which this call does not take",
+                        b.name()
+                    ),
+                    None => format!("unknown value reference {vr} (no {kind:?} variable has it)"),
+                };
+                Err(self.fail(f, message))
+            }
         }
     }
 
     pub(crate) fn get<T: Scalar>(&mut self, f: Func, vrs: &[u32], out: &mut [T]) -> Status {
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            if let Some(b) = self.beyond(vr) {
+                match self.get_beyond(f, vr, b) {
+                    Ok(x) => *slot = x,
+                    Err(s) => return s,
+                }
+                continue;
+            }
             let v = match self.lookup(f, vr, T::KIND) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
+            if self.sim.state == State::Instantiated && v.start.is_none() {
+                return self.no_start_value(f, v.name);
+            }
             match T::get(&mut self.sim.model, vr) {
                 Ok(x) => *slot = x,
                 Err(message) => return self.fail(f, format_args!("{}: {message}", v.name)),
@@ -112,10 +241,13 @@ impl<M: FmuModel> Instance<M> {
                         range(v)
                     ),
                 ),
-                None => self.fail(
-                    f,
-                    format_args!("unknown value reference {vr} (this FMU has no {kind} variables)"),
-                ),
+                None => {
+                    let what = match self.beyond(vr) {
+                        Some(b) => format!("value reference {vr} is {}, of type Real", b.name()),
+                        None => format!("unknown value reference {vr}"),
+                    };
+                    self.fail(f, format_args!("{what} (this FMU has no {kind} variables)"))
+                }
             },
             None => Status::Ok,
         }
@@ -124,6 +256,9 @@ impl<M: FmuModel> Instance<M> {
     /// The layer's checks of one value: type, causality/variability in this
     /// state, NaN/Inf, declared range.
     fn check<T: Scalar>(&mut self, f: Func, vr: u32, x: T) -> Result<(), Refused> {
+        if let Some(b) = self.beyond(vr) {
+            return Err(self.refuse_beyond(f, b, x));
+        }
         if let Some(v) = M::VARIABLES
             .get(vr as usize)
             .filter(|v| v.vr == vr && v.kind != T::KIND)
@@ -151,9 +286,12 @@ impl<M: FmuModel> Instance<M> {
             let hint = if self.sim.interface == Interface::ModelExchange
                 && self.states.is_state[vr as usize]
             {
-                "; it is a continuous state: set it with fmi2SetContinuousStates"
+                format!(
+                    "; it is a continuous state: set it with {}",
+                    self.name(Func::SetContinuousStates)
+                )
             } else {
-                ""
+                String::new()
             };
             return Err(self.fail(
                 f,

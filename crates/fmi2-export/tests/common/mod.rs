@@ -27,7 +27,6 @@ unsafe extern "C" fn logger(
 }
 
 /// The FMI 3.0 logger: no instance name, no format.
-#[allow(dead_code)] // lag.rs only: missed_events.rs has no FMI 3.0 host
 pub unsafe extern "C" fn logger3(
     _env: *mut c_void,
     status: u32,

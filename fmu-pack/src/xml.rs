@@ -182,6 +182,69 @@ pub(crate) fn outputs<'a>(fmu: &'a Fmu) -> impl Iterator<Item = (usize, &'a VarD
         .map(|(i, v)| (i + 1, v))
 }
 
+/// A variable's attributes, in the order both standards write them: those
+/// of the variable (FMI 2.0's `<ScalarVariable>`) and those of its type
+/// (FMI 2.0's `<Real>`/`<Integer>`), which FMI 3.0 writes on one element.
+pub(crate) struct Attributes {
+    pub(crate) variable: Vec<(&'static str, String)>,
+    pub(crate) of_type: Vec<(&'static str, String)>,
+}
+
+impl Attributes {
+    /// `v`'s attributes, `derivative` naming its state as the standard
+    /// does (FMI 2.0 by index, FMI 3.0 by value reference); `variability`
+    /// also where it is `continuous`, the default (FMI 2.0 leaves it out).
+    pub(crate) fn of(v: &VarDef, derivative: Option<usize>, always_variability: bool) -> Self {
+        let mut variable = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", v.vr.to_string()),
+            ("description", v.description.to_string()),
+            ("causality", causality(v).to_string()),
+        ];
+        if always_variability || v.variability != Variability::Continuous {
+            variable.push(("variability", variability(v).to_string()));
+        }
+        variable.extend(initial(v).map(|i| ("initial", i.to_string())));
+        let mut of_type: Vec<(&'static str, String)> = derivative
+            .map(|d| ("derivative", d.to_string()))
+            .into_iter()
+            .collect();
+        of_type.extend(v.unit.map(|u| ("unit", u.to_string())));
+        of_type.extend(v.display_unit.map(|d| ("displayUnit", d.to_string())));
+        for (name, x) in [("min", v.min), ("max", v.max), ("start", v.start)] {
+            of_type.extend(x.map(|x| (name, number(v, x))));
+        }
+        Attributes { variable, of_type }
+    }
+}
+
+/// Attribute pairs as quick-xml takes them.
+pub(crate) fn pairs<'a>(attrs: &'a [(&'static str, String)]) -> Vec<(&'static str, &'a str)> {
+    attrs.iter().map(|(n, v)| (*n, v.as_str())).collect()
+}
+
+/// `<ModelVariables>`: the table's variables, each written by `variable`
+/// (value reference = table position, as both standards' numbering here
+/// assumes), then `more` (FMI 3.0's variables beyond the table).
+pub(crate) fn model_variables(
+    w: &mut Xml,
+    fmu: &Fmu,
+    variable: fn(&mut Xml, &Fmu, &VarDef),
+    more: impl FnOnce(&mut Xml),
+) {
+    start(w, "ModelVariables", &[]);
+    for (i, v) in fmu.variables.iter().enumerate() {
+        assert_eq!(
+            v.vr as usize, i,
+            "{}: value reference must equal the table position",
+            v.name
+        );
+        variable(w, fmu, v);
+    }
+    more(w);
+    end(w, "ModelVariables");
+}
+
 fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
@@ -245,16 +308,7 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, placeholder: &str) {
 
     empty(w, "DefaultExperiment", fmu.default_experiment);
 
-    start(w, "ModelVariables", &[]);
-    for (i, v) in fmu.variables.iter().enumerate() {
-        assert_eq!(
-            v.vr as usize, i,
-            "{}: value reference must equal the table position",
-            v.name
-        );
-        write_variable(w, fmu, v);
-    }
-    end(w, "ModelVariables");
+    model_variables(w, fmu, write_variable, |_| ());
 
     start(w, "ModelStructure", &[]);
     let structure = fmu.structure;
@@ -330,43 +384,9 @@ pub(crate) fn units_and_categories(w: &mut Xml, fmu: &Fmu) {
 }
 
 fn write_variable(w: &mut Xml, fmu: &Fmu, v: &VarDef) {
-    let vr = v.vr.to_string();
-    let mut attrs = vec![
-        ("name", v.name),
-        ("valueReference", vr.as_str()),
-        ("description", v.description),
-        ("causality", causality(v)),
-    ];
-    // Continuous is the default; Integers cannot be continuous.
-    if v.variability != Variability::Continuous {
-        attrs.push(("variability", variability(v)));
-    }
-    if let Some(i) = initial(v) {
-        attrs.push(("initial", i));
-    }
-    start(w, "ScalarVariable", &attrs);
-
-    let (min, max, start_value) = (
-        v.min.map(|x| number(v, x)),
-        v.max.map(|x| number(v, x)),
-        v.start.map(|x| number(v, x)),
-    );
-    let mut attrs: Vec<(&str, &str)> = Vec::new();
-    let derivative = v.derivative_of.map(|state| index(fmu, state).to_string());
-    if let Some(d) = &derivative {
-        attrs.push(("derivative", d));
-    }
-    if let Some(u) = v.unit {
-        attrs.push(("unit", u));
-    }
-    if let Some(d) = v.display_unit {
-        attrs.push(("displayUnit", d));
-    }
-    for (name, value) in [("min", &min), ("max", &max), ("start", &start_value)] {
-        if let Some(value) = value {
-            attrs.push((name, value));
-        }
-    }
-    empty(w, kind(v), &attrs);
+    let derivative = v.derivative_of.map(|state| index(fmu, state));
+    let a = Attributes::of(v, derivative, false);
+    start(w, "ScalarVariable", &pairs(&a.variable));
+    empty(w, kind(v), &pairs(&a.of_type));
     end(w, "ScalarVariable");
 }

@@ -9,10 +9,11 @@
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
+use crate::shared::{event_indicator_name, INDEPENDENT};
 use crate::vardef::{roles, Causality, Kind, VarDef};
 use crate::xml::{
-    causality, dependencies_of, empty, end, index, initial, number, start, units_and_categories,
-    unknown, variability, Entry, Xml,
+    dependencies_of, empty, end, index, model_variables, pairs, start, units_and_categories,
+    unknown, Attributes, Entry, Xml,
 };
 use crate::Fmu;
 
@@ -105,46 +106,38 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, guid: &str) {
     units_and_categories(w, fmu);
     empty(w, "DefaultExperiment", fmu.default_experiment);
 
-    start(w, "ModelVariables", &[]);
-    for (i, v) in fmu.variables.iter().enumerate() {
-        assert_eq!(
-            v.vr as usize, i,
-            "{}: value reference must equal the table position",
-            v.name
-        );
-        write_variable(w, fmu, v);
-    }
     // FMI 3.0 requires the independent variable, and makes event indicators
     // variables: their value references follow the table's (the binary
-    // knows no variables there: fmi3GetEventIndicators gives their values).
-    let time_vr = fmu.variables.len().to_string();
-    empty(
-        w,
-        "Float64",
-        &[
-            ("name", "time"),
-            ("valueReference", &time_vr),
-            ("description", "Simulation time"),
-            ("causality", "independent"),
-            ("variability", "continuous"),
-        ],
-    );
-    for (k, vr) in event_indicators(fmu).enumerate() {
-        let (name, vr) = (format!("event_indicator_{}", k + 1), vr.to_string());
-        let description = format!("Event indicator {} of Model Exchange", k + 1);
+    // serves them through fmi3GetFloat64 alone).
+    model_variables(w, fmu, write_variable, |w| {
+        let time_vr = fmu.variables.len().to_string();
         empty(
             w,
             "Float64",
             &[
-                ("name", &name),
-                ("valueReference", &vr),
-                ("description", &description),
-                ("causality", "local"),
+                ("name", INDEPENDENT),
+                ("valueReference", &time_vr),
+                ("description", "Simulation time"),
+                ("causality", "independent"),
                 ("variability", "continuous"),
             ],
         );
-    }
-    end(w, "ModelVariables");
+        for (k, vr) in event_indicators(fmu).enumerate() {
+            let (name, vr) = (event_indicator_name(k), vr.to_string());
+            let description = format!("Event indicator {} of Model Exchange", k + 1);
+            empty(
+                w,
+                "Float64",
+                &[
+                    ("name", &name),
+                    ("valueReference", &vr),
+                    ("description", &description),
+                    ("causality", "local"),
+                    ("variability", "continuous"),
+                ],
+            );
+        }
+    });
 
     let structure = fmu.structure;
     let vars = fmu.variables;
@@ -184,42 +177,12 @@ fn write_model_description(w: &mut Xml, fmu: &Fmu, guid: &str) {
 }
 
 fn write_variable(w: &mut Xml, fmu: &Fmu, v: &VarDef) {
-    let vr = v.vr.to_string();
-    let (min, max, start_value) = (
-        v.min.map(|x| number(v, x)),
-        v.max.map(|x| number(v, x)),
-        v.start.map(|x| number(v, x)),
-    );
-    let derivative = v
-        .derivative_of
-        .map(|state| value_reference(fmu, state).to_string());
-    let mut attrs = vec![
-        ("name", v.name),
-        ("valueReference", vr.as_str()),
-        ("description", v.description),
-        ("causality", causality(v)),
-        ("variability", variability(v)),
-    ];
-    if let Some(i) = initial(v) {
-        attrs.push(("initial", i));
-    }
-    if let Some(d) = &derivative {
-        attrs.push(("derivative", d));
-    }
-    if let Some(u) = v.unit {
-        attrs.push(("unit", u));
-    }
-    if let Some(d) = v.display_unit {
-        attrs.push(("displayUnit", d));
-    }
-    for (name, value) in [("min", &min), ("max", &max), ("start", &start_value)] {
-        if let Some(value) = value {
-            attrs.push((name, value));
-        }
-    }
+    let derivative = v.derivative_of.map(|state| value_reference(fmu, state));
+    let a = Attributes::of(v, derivative, true);
     let element = match v.kind {
         Kind::Real => "Float64",
         Kind::Integer => "Int32",
     };
-    empty(w, element, &attrs);
+    let attrs: Vec<_> = a.variable.into_iter().chain(a.of_type).collect();
+    empty(w, element, &pairs(&attrs));
 }

@@ -395,40 +395,31 @@ mod tests {
             assert_eq!(allowed3(f, i, s), fmi3, "{f} {i} {s:?} in FMI 3.0");
             assert_eq!(allowed(f, i, s), !fmi3, "{f} {i} {s:?} in FMI 2.0");
         }
-        let all = [
-            SetDebugLogging,
-            FreeInstance,
-            SetupExperiment,
-            EnterInitializationMode,
-            ExitInitializationMode,
-            Terminate,
+        // The common functions, and each interface's own.
+        let common = [
             Reset,
-            GetReal,
-            GetInteger,
+            SetupExperiment,
+            SetDebugLogging,
+            ExitInitializationMode,
+            FreeInstance,
+            Terminate,
             SetReal,
+            GetInteger,
+            GetReal,
             SetInteger,
-            GetFMUstate,
-            SetFMUstate,
-            DoStep,
             GetDirectionalDerivative,
-            GetRealOutputDerivatives,
-            EnterEventMode,
-            NewDiscreteStates,
-            EnterContinuousTimeMode,
-            CompletedIntegratorStep,
-            SetTime,
-            SetContinuousStates,
-            GetEventIndicators,
-            GetContinuousStates,
-            GetDerivatives,
-            GetNominalsOfContinuousStates,
-            GetNumberOfContinuousStates,
-            GetNumberOfEventIndicators,
+            SetFMUstate,
             GetOther("Boolean"),
             Unsupported("EnterStepMode"),
         ];
+        let all: Vec<Func> = common
+            .iter()
+            .chain(CS_ONLY)
+            .chain(ME_ONLY)
+            .copied()
+            .collect();
         let mut n = 0;
-        for f in all {
+        for &f in &all {
             for i in [CoSimulation, ModelExchange] {
                 for s in State::ALL {
                     let listed = differences.iter().any(|d| (d.0, d.1, d.2) == (f, i, s));

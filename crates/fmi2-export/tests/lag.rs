@@ -10,7 +10,7 @@ mod common;
 use std::ffi::{c_void, CString};
 use std::ptr;
 
-use common::{callbacks, last_message, logger3};
+use common::{callbacks, instantiate_me3, last_message, logger3};
 use fmi2_export::codec::{Reader, Writer};
 use fmi2_export::fmi2::{
     fmi2Byte, fmi2CoSimulation, fmi2Component, fmi2FMUstate, fmi2ModelExchange, fmi2Status,
@@ -366,21 +366,7 @@ fn fmi3_steps_as_fmi2_does_and_refuses_in_fmi3_names() {
 fn fmi3_refuses_a_wrong_token_and_model_exchange() {
     assert!(instantiate3("{not-this-one}").is_null());
     assert!(last_message().starts_with("fmi3InstantiateCoSimulation: instantiationToken"));
-    let (name, token) = (
-        CString::new("lag3").unwrap(),
-        CString::new(Lag::GUID).unwrap(),
-    );
-    let c = unsafe {
-        fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            ptr::null_mut(),
-            Some(logger3),
-        )
-    };
+    let c = instantiate_me3::<Lag>("lag3");
     assert!(c.is_null());
     assert_eq!(
         last_message(),

@@ -15,7 +15,7 @@ mod common;
 use std::ffi::{c_void, CString};
 use std::ptr;
 
-use common::{callbacks, last_message, logger3, messages};
+use common::{callbacks, instantiate_me3, last_message, messages};
 use fmi2_export::codec::{Reader, Writer};
 use fmi2_export::fmi2::{fmi2Component, fmi2EventInfo, fmi2ModelExchange, fmi2Status};
 use fmi2_export::model::{FmuModel, Phase, StepStatus};
@@ -237,19 +237,7 @@ impl Abi for Fmi2 {
 
 /// An FMI 3.0 Model Exchange instance, instantiated.
 fn instantiate3() -> *mut c_void {
-    let name = CString::new("tank3").unwrap();
-    let token = CString::new(Tank::GUID).unwrap();
-    let c = unsafe {
-        fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            ptr::null_mut(),
-            Some(logger3),
-        )
-    };
+    let c = instantiate_me3::<Tank>("tank3");
     assert!(!c.is_null());
     c
 }

@@ -1,10 +1,11 @@
 //! What the layer's tests share: a host's logger that keeps every message.
 
 use std::cell::RefCell;
-use std::ffi::{c_char, c_void, CStr};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 
 use fmi2_export::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Status};
+use fmi2_export::model::FmuModel;
 
 thread_local! {
     static LOG: RefCell<Vec<(fmi2Status, String)>> = const { RefCell::new(Vec::new()) };
@@ -68,4 +69,23 @@ pub fn callbacks() -> &'static fmi2CallbackFunctions {
         stepFinished: None,
         componentEnvironment: ptr::null_mut(),
     }))
+}
+
+/// An FMI 3.0 Model Exchange instance of `M` through the layer's entry
+/// point, logging here; null if refused.
+pub fn instantiate_me3<M: FmuModel>(name: &str) -> *mut c_void {
+    let (name, token) = (CString::new(name).unwrap(), CString::new(M::GUID).unwrap());
+    // SAFETY: both strings are NUL-terminated and outlive the call; the
+    // logger is this module's.
+    unsafe {
+        fmi2_export::fmi3::fmi3InstantiateModelExchange::<M>(
+            name.as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            Some(logger3),
+        )
+    }
 }

@@ -1,8 +1,10 @@
 """The FMI 3.0 archives (target/fmu/fmi3/, the same binary as the FMI 2.0
 ones): fmpy validate is clean, S1 and a step of every turbine model give
 bitwise the outputs of FMI 2.0 Co-Simulation for the same calls (and Model
-Exchange those of FMI 2.0 Model Exchange), FMU states round-trip, and
-refused calls return fmi3Error with a log naming the cause."""
+Exchange those of FMI 2.0 Model Exchange), FMU states round-trip,
+fmi3GetFloat64 serves the start values before initialisation, `time` and
+the event indicators, and refused calls return fmi3Error with a log naming
+the cause."""
 
 import numpy as np
 import pytest
@@ -220,7 +222,8 @@ def test_model_exchange_sizes_and_refusals(tmp_path):
         states = [v for v in md.modelVariables if v.derivative is not None]
         assert n.value == len(states) == len(md.derivatives)
         m.fmi3GetNumberOfEventIndicators(m.component, byref(n))
-        assert n.value == len(md.eventIndicators) == 6
+        md2 = read_model_description(str(vshp.fmu_path("VSHP")))
+        assert n.value == len(md.eventIndicators) == md2.numberOfEventIndicators > 0
         message = refused(lambda: m.fmi3DoStep(m.component, 0.0, 0.01, True, None, None,
                                                None, None), log)
         assert message == (
@@ -413,3 +416,99 @@ def test_a_stall_returns_early_when_allowed(tmp_path):
     kind, early, terminate, last, t = results[True]
     assert kind == "returned" and early and terminate and t < last < t + 1.0
     assert results[False] == ("status", 2, t), "fmi3Discard without earlyReturnAllowed"
+
+
+def model3(tmp_path, name="vshp3me"):
+    """An instantiated FMI 3.0 Model Exchange VSHP, its log and its description."""
+    from fmpy.fmi3 import FMU3Model
+
+    path = fmi3_path("VSHP")
+    md = read_model_description(path)
+    m = FMU3Model(
+        guid=md.instantiationToken,
+        unzipDirectory=extract(path, unzipdir=str(tmp_path)),
+        modelIdentifier=md.modelExchange.modelIdentifier,
+        instanceName=name,
+    )
+    log = []
+    m.instantiate(logMessage=lambda env, status, cat, msg: log.append((status, msg.decode())))
+    return m, log, md
+
+
+def test_start_values_can_be_got_before_initialisation(slave):
+    """FMI 3.0 (unlike FMI 2.0) lets a host get the start values in
+    Instantiated: those of the XML, for every variable that declares one;
+    a variable without one is refused, naming it."""
+    s = slave
+    md = read_model_description(fmi3_path("VSHP"))
+    with_start = [v for v in md.modelVariables if v.start is not None]
+    assert len(with_start) > 10
+    for v in with_start:
+        got = (s.getFloat64 if v.type == "Float64" else s.getInt32)([v.valueReference])[0]
+        assert got == float(v.start), v.name
+    without = next(v for v in md.modelVariables
+                   if v.start is None and v.causality == "output")
+    message = refused(lambda: s.getFloat64([without.valueReference]), s.log)
+    assert message == (
+        f"fmi3GetFloat64: {without.name} refused in state Instantiated: before "
+        f"fmi3EnterInitializationMode only variables with a start value can be got, and "
+        f"{without.name} has none"
+    )
+
+
+def test_time_is_the_communication_point_and_cannot_be_set(slave):
+    s = slave
+    md = read_model_description(fmi3_path("VSHP"))
+    [time] = [v for v in md.modelVariables if v.causality == "independent"]
+    assert time.name == "time"
+    s.enterInitializationMode(startTime=1.5)
+    assert s.getFloat64([time.valueReference]) == [1.5]
+    s.exitInitializationMode()
+    for k in range(3):
+        s.doStep(1.5 + 0.25 * k, 0.25)
+    assert s.getFloat64([time.valueReference]) == [2.25]
+    message = refused(lambda: s.setFloat64([time.valueReference], [0.0]), s.log)
+    assert message.startswith("fmi3SetFloat64: time = 0 refused: time is the independent "
+                              "variable")
+
+
+def test_event_indicators_through_get_float64_are_those_of_get_event_indicators(tmp_path):
+    """In Continuous-Time Mode at a time and states the host set, and after
+    the plant moved: the variables event_indicator_1 ... give bitwise what
+    fmi3GetEventIndicators gives, and `time` the time set."""
+    from ctypes import c_double
+
+    m, log, md = model3(tmp_path)
+    try:
+        names = [u.variable.name for u in md.eventIndicators]
+        vrs = [u.variable.valueReference for u in md.eventIndicators]
+        assert names == [f"event_indicator_{k + 1}" for k in range(len(names))]
+        time = next(v.valueReference for v in md.modelVariables if v.name == "time")
+        nx, nz = len(md.derivatives), len(vrs)
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        m.enterInitializationMode(startTime=0.0)
+        m.setInt32([vr["penstock_model"]], [1])  # rigid: Euler at 0.01 s is stable
+        m.exitInitializationMode()
+        while m.updateDiscreteStates()[0]:
+            pass
+        m.enterContinuousTimeMode()
+        x, dx, z = (c_double * nx)(), (c_double * nx)(), (c_double * nz)()
+        p_g = vr["P_g"]
+        m.setFloat64([p_g], [0.9])
+        seen = set()
+        for k in range(1, 51):
+            m.getContinuousStates(x, nx)
+            m.getContinuousStateDerivatives(dx, nx)
+            m.setTime(0.01 * k)
+            m.setContinuousStates((c_double * nx)(*(a + 0.01 * b for a, b in zip(x, dx))), nx)
+            m.getEventIndicators(z, nz)
+            got = m.getFloat64(vrs + [time])
+            assert np.array(got[:-1]).tobytes() == np.array(z[:]).tobytes()
+            assert got[-1] == 0.01 * k
+            seen.add(tuple(z[:]))
+        assert len(seen) > 1, "the indicators moved"
+        message = refused(lambda: m.setFloat64([vrs[0]], [1.0]), log)
+        assert message.startswith("fmi3SetFloat64: event_indicator_1 = 1 refused: "
+                                  "event_indicator_1 is a local variable that the FMU computes")
+    finally:
+        m.freeInstance()

@@ -5,13 +5,17 @@ indicator is warned exactly once through its logger; the same host handling
 the events (indicators checked after each completed step, Event Mode,
 fmi2NewDiscreteStates, back to continuous time) is not, nor are FMPy's
 CVode and Euler hosts, nor is the ignoring host on a run where no indicator
-changes sign."""
+changes sign. The same host through the FMI 3.0 archive is warned in FMI
+3.0's names."""
 
 import ctypes
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi3 import FMU3Model
+
+import vshp
 
 RIGID = 1
 WARNING = 1
@@ -65,6 +69,39 @@ def warnings(m):
     return [text for status, _, text in m.messages if status == WARNING]
 
 
+class FMU3ModelAsHost(FMU3Model):
+    """FMI 3.0 Model Exchange under the names run_euler calls (those of
+    vshp.fmu.FMU2ModelLogged), keeping its log messages."""
+
+    def instantiate(self):
+        self.messages = []
+        super().instantiate(logMessage=lambda _env, status, cat, msg: self.messages.append(
+            (status, cat, msg.decode())))
+
+    def start(self, values=None, integers=None):
+        self.enterInitializationMode(startTime=0.0)
+        if values:
+            self.setFloat64(list(values), list(values.values()))
+        if integers:
+            self.setInt32(list(integers), list(integers.values()))
+        self.exitInitializationMode()
+        while self.updateDiscreteStates()[0]:
+            pass
+        self.enterContinuousTimeMode()
+
+    def getDerivatives(self, dx, nx):
+        return self.getContinuousStateDerivatives(dx, nx)
+
+    def newDiscreteStates(self):
+        return self.updateDiscreteStates()
+
+    def setReal(self, vrs, values):
+        return self.setFloat64(vrs, values)
+
+    def getReal(self, vrs):
+        return self.getFloat64(vrs)
+
+
 # The load beyond what the plant delivers, then back: the opening reference
 # runs into g_max and the anti-windup must hold the integrator, or it winds up
 # and the opening closes late (omega peaks 0.1 pu higher, measured).
@@ -114,3 +151,23 @@ def test_no_warning_when_no_indicator_changes_sign(make_model, euler):
     m = make_model()
     assert euler(m, [(5.0, 0.55)], handle_events=False)[1] == 0
     assert warnings(m) == []
+
+
+def test_an_fmi3_host_that_ignores_state_events_is_warned_in_fmi3_names(euler, tmp_path):
+    path = str(vshp.fmu_path("VSHP").parent / "fmi3" / "VSHP.fmu")
+    md = read_model_description(path)
+    m = FMU3ModelAsHost(guid=md.instantiationToken,
+                        unzipDirectory=extract(path, unzipdir=str(tmp_path)),
+                        modelIdentifier=md.modelExchange.modelIdentifier, instanceName="vshp3-me")
+    m.instantiate()
+    try:
+        _, changes = euler(m, OVERLOAD, handle_events=False)
+        assert changes >= 2
+        [w] = warnings(m)
+        assert w.startswith("fmi3CompletedIntegratorStep: event indicator ")
+        for words in ("without fmi3EnterEventMode: this host does not handle state events",
+                      "call fmi3EnterEventMode and fmi3UpdateDiscreteStates there"):
+            assert words in w, f"{words!r} not in {w!r}"
+        assert "fmi2" not in w
+    finally:
+        m.freeInstance()

@@ -526,3 +526,35 @@ fn fmi3_model_exchange_follows_its_own_state_machine() {
         fmi3FreeInstance(c3);
     }
 }
+
+/// FMI 3.0's Continuous-Time Mode sets a continuous state through
+/// fmi3SetFloat64 too; FMI 2.0's only through fmi2SetContinuousStates, and
+/// neither outside it.
+#[test]
+fn fmi3_sets_a_continuous_state_by_value_reference_in_continuous_time_mode() {
+    let (c3, c2) = (Fmi3::running(), Fmi2::running());
+    unsafe {
+        assert_eq!(fmi3SetFloat64(c3, &0, 1, &0.6, 1), OK);
+        let (x, z, _) = Fmi3::x_z_dx(c3);
+        assert_eq!((x, z), (0.6, 0.6 - LEVEL));
+        assert_eq!(fmi3SetFloat64(c3, &0, 1, &f64::NAN, 1), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi3SetFloat64: x = NaN refused: not a finite number, valid range [-inf, inf]"
+        );
+        assert_eq!(fmi2SetReal(c2, &0, 1, &0.6), ERROR);
+        assert_eq!(
+            last_message(),
+            "fmi2SetReal: x (local variable, continuous) cannot be set in state \
+             ContinuousTimeMode (value 0.6 refused); it is a continuous state: set it with \
+             fmi2SetContinuousStates"
+        );
+        fmi3FreeInstance(c3);
+        let c3 = Fmi3::running();
+        assert_eq!(fmi3EnterEventMode(c3), OK);
+        assert_eq!(fmi3SetFloat64(c3, &0, 1, &0.6, 1), ERROR);
+        assert!(last_message().ends_with("set it with fmi3SetContinuousStates"));
+        fmi2FreeInstance(c2);
+        fmi3FreeInstance(c3);
+    }
+}

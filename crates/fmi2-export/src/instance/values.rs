@@ -280,7 +280,7 @@ impl<M: FmuModel> Instance<M> {
         }
         let v = self.lookup(f, vr, T::KIND)?;
         let state = self.sim.state;
-        if !settable(v, state) {
+        if !settable(v, state) && self.state_index_to_set(vr).is_none() {
             let variability = format!("{:?}", v.variability).to_lowercase();
             let state = self.version.state(state);
             let hint = if self.sim.interface == Interface::ModelExchange
@@ -322,8 +322,19 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// FMI 3.0's Continuous-Time Mode lets fmi3SetFloat64 set continuous
+    /// states one by one (FMI 2.0 only through fmi2SetContinuousStates): the
+    /// position of `vr` in the state vector, if it is one that may be set so.
+    fn state_index_to_set(&self, vr: u32) -> Option<usize> {
+        let now = self.version == Version::Fmi3 && self.sim.state == State::ContinuousTimeMode;
+        now.then(|| self.states.vrs.iter().position(|&s| s == vr))
+            .flatten()
+    }
+
     /// All values are checked before any is applied; the model applies them
-    /// to a copy when there are several, so a refusal changes nothing.
+    /// to a copy when there are several, so a refusal changes nothing. A
+    /// continuous state (`state_index_to_set`) goes in through the model's
+    /// state vector, as fmi3SetContinuousStates would set it.
     pub(crate) fn set<T: Scalar>(&mut self, f: Func, vrs: &[u32], values: &[T]) -> Status {
         for (&vr, &x) in vrs.iter().zip(values) {
             if let Err(s) = self.check(f, vr, x) {
@@ -331,11 +342,26 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         let phase = phase(self.sim.state);
+        let states: Vec<Option<usize>> =
+            vrs.iter().map(|&vr| self.state_index_to_set(vr)).collect();
+        let nx = self.n_states();
         self.apply_all(f, vrs.len(), |model: &mut M| {
-            vrs.iter().zip(values).try_for_each(|(&vr, &x)| {
-                T::set(model, vr, x, phase)
+            vrs.iter()
+                .zip(values)
+                .zip(&states)
+                .try_for_each(|((&vr, &x), state)| {
+                    match state {
+                        Some(i) => {
+                            let mut states = vec![0.0; nx];
+                            model.get_continuous_states(&mut states).and_then(|()| {
+                                states[*i] = x.as_f64();
+                                model.set_continuous_states(&states)
+                            })
+                        }
+                        None => T::set(model, vr, x, phase),
+                    }
                     .map_err(|e| format!("{} = {x} refused: {e}", M::VARIABLES[vr as usize].name))
-            })
+                })
         })
     }
 

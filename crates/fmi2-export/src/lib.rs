@@ -4,14 +4,16 @@
 //! Exchange for it, and the layer does every check the standard defines
 //! (state machine, value references, types, causality and variability,
 //! NaN/Inf, declared ranges), so the model only computes. [`export_fmi3!`]
-//! exports FMI 3.0 Co-Simulation for the same model: `fmi3` is a thin ABI
-//! over the same instance, tagged with its `version` for messages.
+//! exports FMI 3.0 Co-Simulation and Model Exchange for the same model:
+//! `fmi3` is a thin ABI over the same instance, tagged with its `version`
+//! (messages, FMI 3.0's state table, its variables beyond the table).
 //!
 //! Independent of the FMI version (shared by `fmi2` and `fmi3`):
 //! `vardef` (the table, also read by build scripts), `build_shared` (log
 //! categories, checksum, GUID), `codec` (bytes of FMU states), `logging`, `structure` (the
 //! ModelStructure computed from a model).
-//! FMI 2.0 proper: `state_machine` (the standard's call tables), `model`
+//! FMI 2.0 proper: `state_machine` (the standard's call tables, and FMI
+//! 3.0's differences), `model`
 //! (the trait), `instance` (the checks, in safe Rust), `fmu_state` (what an
 //! FMU state holds and its serialized frame) and `fmi2` (the C types and
 //! entry points, the only `unsafe` code).

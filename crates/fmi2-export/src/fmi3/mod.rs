@@ -1,7 +1,8 @@
 //! The FMI 3.0 C ABI (Co-Simulation; `model_exchange` for a model that
 //! offers it), a thin layer over the same instance
 //! as `fmi2`: `fmi3Instantiate*` create the same `Instance` with the version
-//! tag `Fmi3` (which only changes how messages name functions and states),
+//! tag `Fmi3` (which changes how messages name functions and states, applies
+//! FMI 3.0's state table and serves `time` and the event indicators),
 //! and most entry points convert FMI 3.0's arguments (C99 `bool`, the
 //! `nValues` of array-capable getters, the out-arguments of fmi3DoStep) and
 //! call `fmi2`'s generic entry point of the same meaning, so every check

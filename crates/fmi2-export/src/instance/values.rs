@@ -111,18 +111,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// The value of `b` now: the instance's time (as the Reference-FMUs
     /// give it), or the event indicator at the current time and states, as
-    /// fmi3GetEventIndicators computes it.
+    /// fmi3GetEventIndicators computes it; refused as a `T` that is not Real.
     fn get_beyond<T: Scalar>(&mut self, f: Func, vr: u32, b: Beyond) -> Result<T, Refused> {
         let name = b.name();
-        if T::KIND != Kind::Real {
-            return Err(self.fail(
-                f,
-                format_args!(
-                    "value reference {vr} ({name}) is of type Real, not {:?}",
-                    T::KIND
-                ),
-            ));
-        }
         if self.sim.state == State::Instantiated {
             return Err(self.no_start_value(f, &name));
         }
@@ -135,7 +126,13 @@ impl<M: FmuModel> Instance<M> {
         };
         match value.map(T::from_real) {
             Ok(Some(x)) => Ok(x),
-            Ok(None) => Err(self.fail(f, format_args!("{name} is not of type {:?}", T::KIND))),
+            Ok(None) => Err(self.fail(
+                f,
+                format_args!(
+                    "value reference {vr} ({name}) is of type Real, not {:?}",
+                    T::KIND
+                ),
+            )),
             Err(message) => Err(self.fail(f, format_args!("{name}: {message}"))),
         }
     }

@@ -150,3 +150,4 @@ grid-subset: venv fmu
 .PHONY: grid-unit-figures
 grid-unit-figures: venv fmu
 	$(PY) -m vshp grid-unit-figures --fmu $(FMU) --figures docs/figures --out results/grid_unit
+	$(PY) -m vshp pump-map --fmu $(FMU) --figures docs/figures

@@ -34,6 +34,8 @@ COMMANDS = {
     "bench-steps": ("vshp.bench.steps", "internal steps an FMU takes in S2"),
     "grid-unit-figures": ("vshp.tools.grid_unit_figures", "best efficiency and the converter's "
                           "frequency event (docs/model.md §12-§13)"),
+    "pump-map": ("vshp.tools.pump_map", "the pump's steady map: power, flow, efficiency "
+                 "against speed at three heads (docs/model.md §16)"),
     "wave-accuracy": ("vshp.tools.wave_accuracy", "travelling-wave accuracy against tolerances"),
     "closure-convergence": ("vshp.tools.closure_convergence", "closure convergence study"),
     "fuzz-seeds": ("vshp.tools.fuzz_seeds", "the fuzz corpora's hand-made seeds"),

@@ -159,6 +159,91 @@ class _Segment:
         return (c @ self.wp) / s, (c @ self.wm) / s
 
 
+class PumpSystem:
+    """The right-hand side of §3, §5 and §16 with one penstock model.
+    States (omega, q_hr, x_st, q_p) and, for the lumped tanh, its sections;
+    the travelling wave's delayed values (W+, W-)(t - T_e) come from the
+    caller (`delayed`, a function of t)."""
+
+    def __init__(self, penstock, p=None, shaft="internal", omega_shaft=1.0, tanh_order=1):
+        self.penstock, self.p = penstock, dict(PUMP_DEFAULTS, **(p or {}))
+        self.internal, self.omega_shaft = shaft == "internal", omega_shaft
+        self.Z_0 = self.p["T_w"] / self.p["T_e"]
+        if penstock == "lumped_tanh":
+            self.A, self.B, self.C = _tanh_realisation(tanh_order, self.p["T_e"])
+
+    def rest(self, P_g, h_0):
+        """The state at rest: tunnel and pump flow equal, the tank at rest;
+        and the junction head and the flow."""
+        p = self.p
+        w0 = equilibrium_speed(-P_g, h_0, p) if self.internal else self.omega_shaft
+        qp0 = steady_flow(w0, h_0, p)
+        hj0 = h_0 + p["f_p2"] * qp0 ** 2
+        y0 = [w0, -qp0, hj0, qp0]
+        if self.penstock == "lumped_tanh":
+            y0 += list(np.linalg.solve(self.A, -self.B * (-qp0)))
+        return np.array(y0), hj0, qp0
+
+    def junction(self, q_hr, x_st, wm_del):
+        """q_in and h_j from the wave arriving at the junction (§3.2)."""
+        Z_0, f0 = self.Z_0, self.p["f_p0"]
+        K = wm_del + Z_0 * q_hr - x_st
+        s = 2.0 * K / (Z_0 + math.sqrt(Z_0 ** 2 + 4.0 * f0 * abs(K)))
+        return q_hr - s, x_st + f0 * s * abs(s)
+
+    def algebra(self, t, y, delayed=None):
+        """q_in, h_j, h, dq_p/dt (and W+, W- for the travelling wave)."""
+        p, Z_0 = self.p, self.Z_0
+        f1, f0, T_w, T_wt = p["f_p1"], p["f_p0"], p["T_w"], p["T_wt"]
+        omega, q_hr, x_st, q_p = y[:4]
+        h_p = pump_head(q_p, omega, p)
+        waves = None
+        if self.penstock == "travelling_wave":
+            wp_del, wm_del = delayed(t)
+            q_in, h_j = self.junction(q_hr, x_st, wm_del)
+            hh = wp_del + Z_0 * q_p
+            h = hh + f1 * q_p * abs(q_p)
+            dq_p = (h_p - h) / T_wt
+            waves = (h_j + Z_0 * q_in, hh + Z_0 * q_p)
+            return q_in, h_j, h, dq_p, waves
+        q_in = -q_p
+        q_st = q_hr - q_in
+        h_j = x_st + f0 * q_st * abs(q_st)
+        if self.penstock == "rigid":
+            dq_p = (h_p - h_j - f1 * q_p * abs(q_p)) / (T_wt + T_w)
+            h = h_p - T_wt * dq_p
+        else:
+            h = h_j + f1 * q_p * abs(q_p) - Z_0 * (self.C @ y[4:])
+            dq_p = (h_p - h) / T_wt
+        return q_in, h_j, h, dq_p, waves
+
+    def rhs(self, t, y, p_e, h_0, delayed=None):
+        p = self.p
+        omega, q_hr, x_st, q_p = y[:4]
+        q_in, h_j, _, dq_p, _ = self.algebra(t, y, delayed)
+        P_p = absorbed_power(q_p, omega, p)
+        dw = (p_e - P_p) / (p["T_a"] * omega) if self.internal else 0.0
+        d = [dw, (h_0 - h_j - p["f_p2"] * q_hr * abs(q_hr)) / p["T_w2"],
+             (q_hr - q_in) / p["C_s"], dq_p]
+        if self.penstock == "lumped_tanh":
+            d += list((self.A @ y[4:] + self.B * (-q_p)) / p["T_e"])
+        return d
+
+
+def linearisation(penstock, P_g=-0.9, h_0=1.0, p=None, tanh_order=1, step=1e-6):
+    """d(rhs)/d(state) at rest (rigid or lumped tanh; internal shaft), by
+    central differences (error ~step^2), with the state names' first four
+    (omega, q_hr, x_st, q_p)."""
+    sys = PumpSystem(penstock, p, tanh_order=tanh_order)
+    y0, _, _ = sys.rest(P_g, h_0)
+    cols = []
+    for e in np.eye(len(y0)):
+        d = step * max(abs(y0 @ e), 1.0)
+        cols.append((np.array(sys.rhs(0.0, y0 + d * e, -P_g, h_0))
+                     - np.array(sys.rhs(0.0, y0 - d * e, -P_g, h_0))) / (2 * d))
+    return np.array(cols).T
+
+
 def pump_plant(penstock, t_eval, P_g=(-0.9, -0.9), h_0=(1.0, 1.0), t_step=5.0, p=None,
                shaft="internal", omega_shaft=1.0, tanh_order=1, rtol=1e-10, atol=1e-12):
     """The plant pumping (docs/model.md §3, §5, §16), started at rest at
@@ -166,69 +251,18 @@ def pump_plant(penstock, t_eval, P_g=(-0.9, -0.9), h_0=(1.0, 1.0), t_step=5.0, p
     is "rigid", "travelling_wave" or "lumped_tanh"; `shaft` "internal" (the
     speed settles where P_p = -P_g) or "external" (speed omega_shaft).
     Returns dict of PUMP_OUTPUTS on t_eval."""
-    p = dict(PUMP_DEFAULTS, **(p or {}))
-    T_w, T_e, f1, f0, C_s, T_w2, f2 = (p[k] for k in ("T_w", "T_e", "f_p1", "f_p0", "C_s",
-                                                      "T_w2", "f_p2"))
-    T_wt, T_a = p["T_wt"], p["T_a"]
-    Z_0 = T_w / T_e
-    internal = shaft == "internal"
+    sys = PumpSystem(penstock, p, shaft, omega_shaft, tanh_order)
+    p, Z_0, T_e = sys.p, sys.Z_0, sys.p["T_e"]
 
     def inputs(t):
         k = 0 if t < t_step else 1
         return -P_g[k], h_0[k]
 
-    # Rest at the first inputs: tunnel and pump flow equal, tank at rest.
-    w0 = equilibrium_speed(-P_g[0], h_0[0], p) if internal else omega_shaft
-    qp0 = steady_flow(w0, h_0[0], p)
-    hj0 = h_0[0] + f2 * qp0 ** 2
-    y0 = [w0, -qp0, hj0, qp0]
-    if penstock == "lumped_tanh":
-        A, B, Cv = _tanh_realisation(tanh_order, T_e)
-        y0 += list(np.linalg.solve(A, -B * (-qp0)))
-
-    def junction(q_hr, x_st, wm_del):
-        """q_in and h_j from the wave arriving at the junction (§3.2)."""
-        K = wm_del + Z_0 * q_hr - x_st
-        s = 2.0 * K / (Z_0 + math.sqrt(Z_0 ** 2 + 4.0 * f0 * abs(K)))
-        return q_hr - s, x_st + f0 * s * abs(s)
-
-    def algebra(t, y, delayed):
-        """q_in, h_j, h, dq_p/dt (and W+, W- for the travelling wave)."""
-        omega, q_hr, x_st, q_p = y[:4]
-        h_p = pump_head(q_p, omega, p)
-        waves = None
-        if penstock == "rigid":
-            q_in = -q_p
-            q_st = q_hr - q_in
-            h_j = x_st + f0 * q_st * abs(q_st)
-            dq_p = (h_p - h_j - f1 * q_p * abs(q_p)) / (T_wt + T_w)
-            h = h_p - T_wt * dq_p
-        elif penstock == "lumped_tanh":
-            q_in = -q_p
-            q_st = q_hr - q_in
-            h_j = x_st + f0 * q_st * abs(q_st)
-            h = h_j + f1 * q_p * abs(q_p) - Z_0 * (Cv @ y[4:])
-            dq_p = (h_p - h) / T_wt
-        else:
-            wp_del, wm_del = delayed(t)
-            q_in, h_j = junction(q_hr, x_st, wm_del)
-            hh = wp_del + Z_0 * q_p
-            h = hh + f1 * q_p * abs(q_p)
-            dq_p = (h_p - h) / T_wt
-            waves = (h_j + Z_0 * q_in, hh + Z_0 * q_p)
-        return q_in, h_j, h, dq_p, waves
-
     def rhs(t, y, delayed=None):
-        omega, q_hr, x_st, q_p = y[:4]
-        p_e, h0 = inputs(t)
-        q_in, h_j, _, dq_p, _ = algebra(t, y, delayed)
-        P_p = absorbed_power(q_p, omega, p)
-        dw = (p_e - P_p) / (T_a * omega) if internal else 0.0
-        d = [dw, (h0 - h_j - f2 * q_hr * abs(q_hr)) / T_w2, (q_hr - q_in) / C_s, dq_p]
-        if penstock == "lumped_tanh":
-            d += list((A @ y[4:] + B * (-q_p)) / T_e)
-        return d
+        return sys.rhs(t, y, *inputs(t), delayed)
 
+    algebra = sys.algebra
+    y0, hj0, qp0 = sys.rest(P_g[0], h_0[0])
     t_end = float(t_eval[-1])
     Y = np.empty((len(y0), len(t_eval)))
     extra = np.empty((3, len(t_eval)))  # q_in, h_j, h

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2Real
 from scipy.integrate import solve_ivp
+from scipy.optimize import curve_fit
 
 from vshp import reference_pump as rp
 from vshp.fmu import CoSimulation, InitialisationError
@@ -169,35 +170,70 @@ def speed_eigenvalue(A, names):
     """The eigenvalue the speed state takes part in most (participation factor)."""
     lam, R = np.linalg.eig(A)
     L = np.linalg.inv(R)
-    k = names.index("omega")
+    k = names.index("omega") if isinstance(names, list) else names
     share = np.abs(L[:, k] * R[k, :])
     return lam[int(np.argmax(share))]
 
 
+def damped_mode(t, dev):
+    """(sigma, omega_d) of A*exp(sigma*t)*cos(omega_d*t + phase) fitted to dev
+    (least squares from a generic start: sigma -0.2 /s, omega_d 0.1 rad/s)."""
+    def model(t, A, sigma, w, phase):
+        return A * np.exp(sigma * t) * np.cos(w * t + phase)
+
+    popt, _ = curve_fit(model, t, dev, p0=[dev[0], -0.2, 0.1, 0.0])
+    assert np.abs(dev - model(t, *popt)).max() < 1e-3 * np.abs(dev).max()
+    return popt[1], abs(popt[2])
+
+
 @pytest.mark.parametrize("penstock", ["rigid", "lumped_tanh"])
 def test_speed_settles_with_the_linearisation(fmu_path, make_model, model_description, penstock):
-    """After a small step of the absorbed power (0.9 -> 0.905, internal
-    shaft) the speed approaches the new equilibrium as exp(-t/tau): tau from
-    the ME Jacobian's speed eigenvalue and from a log-linear fit of the CS
-    trajectory agree to 1 %, and are near the quasi-static
-    T_a*omega/(dP_p/domega) ~ T_a/4 (docs/model.md §16)."""
+    """After a small step of the absorbed power (0.9 -> 0.905, internal shaft,
+    h_0 = 1) the speed settles as the linearisation's speed mode says. With
+    this plant's 6.8 s of water inertia (T_w2 + T_w + T_wt) the flow cannot
+    follow the speed at once, and the mode is a complex pair, -0.1332 +-
+    0.1067j (decay time 7.5 s, period 59 s), not the quasi-static real 1/5.04 s
+    (see the next test): the ME Jacobian's pair against the scipy model's
+    linearisation (vshp.reference_pump.linearisation) to 1e-6, and a damped
+    cosine fitted to the CS trajectory (after 5 s) against it to 1 %."""
     params = dict(PUMP, penstock_model=PENSTOCKS[penstock])
     A, names, _ = me_jacobian(make_model, model_description, params, dict(P_g=-0.9))
     lam = speed_eigenvalue(A, names)
-    assert abs(lam.imag) < 1e-12 and lam.real < 0, lam
-    tau_me = -1.0 / lam.real
+    ref = speed_eigenvalue(rp.linearisation(penstock, -0.9), 0)
+    assert abs(lam - ref) < 1e-6 * abs(ref), (lam, ref)
+    assert round(lam.real, 4) == -0.1332 and round(abs(lam.imag), 4) == 0.1067, lam
     with CoSimulation(fmu_path, params, dict(P_g=-0.9), 1e-10) as cs:
         run = cs.run(["omega"], 60.0, 0.05, events={0.0: dict(P_g=-0.905)})
-    omega_end = rp.equilibrium_speed(0.905)
-    t, dev = run.time, np.abs(run.values["omega"] - omega_end)
-    window = (t >= 25.0) & (t <= 45.0)
-    slope = np.polyfit(t[window], np.log(dev[window]), 1)[0]
-    tau_cs = -1.0 / slope
+    window = run.time >= 5.0
+    sigma, w = damped_mode(run.time[window],
+                           run.values["omega"][window] - rp.equilibrium_speed(0.905))
+    assert abs(sigma - lam.real) < 0.01 * abs(lam.real), (sigma, lam)
+    assert abs(w - abs(lam.imag)) < 0.01 * abs(lam.imag), (w, lam)
+
+
+def test_quasi_static_time_constant_with_a_short_water_column(fmu_path, make_model,
+                                                              model_description):
+    """With the water's inertia a hundredth of the plant's (T_w2, T_w, T_wt
+    / 100) the flow follows the speed at once and the speed mode is real with
+    the quasi-static time constant tau = T_a*omega/(dP_p/domega) (5.04 s at
+    p_e = 0.9, about T_a/4; docs/model.md §16.5): the ME eigenvalue within 1 %
+    of it, and an exponential fitted to the CS run within 1 % of the eigenvalue."""
+    short = dict(T_w2=0.0434, T_w=0.01211, T_wt=0.01211)
+    params = dict(PUMP, penstock_model=PENSTOCKS["rigid"], **short)
+    A, names, _ = me_jacobian(make_model, model_description, params, dict(P_g=-0.9))
+    lam = speed_eigenvalue(A, names)
+    assert lam.imag == 0.0 and lam.real < 0, lam
+    tau_me = -1.0 / lam.real
     omega = rp.equilibrium_speed(0.9)
     tau_qs = rp.PUMP_DEFAULTS["T_a"] * omega / (rp.local_exponent(omega) * 0.9 / omega)
+    assert abs(tau_me - tau_qs) < 0.01 * tau_qs, (tau_me, tau_qs)
+    assert abs(tau_qs - rp.PUMP_DEFAULTS["T_a"] / 4) < 0.02 * rp.PUMP_DEFAULTS["T_a"] / 4
+    with CoSimulation(fmu_path, params, dict(P_g=-0.9), 1e-10) as cs:
+        run = cs.run(["omega"], 40.0, 0.05, events={0.0: dict(P_g=-0.905)})
+    window = (run.time >= 5.0) & (run.time <= 30.0)
+    dev = np.abs(run.values["omega"][window] - rp.equilibrium_speed(0.905))
+    tau_cs = -1.0 / np.polyfit(run.time[window], np.log(dev), 1)[0]
     assert abs(tau_cs - tau_me) < 0.01 * tau_me, (tau_cs, tau_me)
-    assert abs(tau_me - tau_qs) < 0.1 * tau_qs, (tau_me, tau_qs)
-    assert abs(tau_me - rp.PUMP_DEFAULTS["T_a"] / 4) < 0.25 * rp.PUMP_DEFAULTS["T_a"] / 4
 
 
 # --- Against the independent scipy model -------------------------------------------
@@ -385,15 +421,16 @@ def test_event_indicators_cross_where_co_simulation_discards(fmu_path, make_mode
     event = lambda t, y: indicators(t, y)[6]  # noqa: E731
     event.terminal, event.direction = True, -1
     sol = solve_ivp(rhs, (0.0, 120.0), x.copy(), method="LSODA", events=event, rtol=1e-10,
-                    atol=1e-12)
+                    atol=1e-12, dense_output=True)
     assert sol.status == 1, "indicator 7 never crossed"
     t_me = sol.t_events[0][0]
     assert np.all(indicators(t_me, sol.y_events[0][0])[7:] > 0)
-    # Past the crossing the FMU asks to terminate, with the message of the CS Discard.
-    indicators(t_me + 1e-3, sol.sol(t_me + 1e-3) if sol.sol else sol.y_events[0][0])
-    m.completedIntegratorStep()
+    # Just past the crossing (as a host's integrator step ends) the FMU asks to
+    # terminate, at the step's completion or in the Event Mode that follows.
+    assert indicators(t_me + 1e-3, sol.sol(t_me + 1e-3))[6] < 0
+    terminate = m.completedIntegratorStep()[1]
     m.enterEventMode()
-    terminate = m.newDiscreteStates()[1]
+    terminate = m.newDiscreteStates()[1] or terminate
     assert terminate
     me_message = m.last_message()
     with CoSimulation(fmu_path, params, dict(P_g=-0.9)) as cs:

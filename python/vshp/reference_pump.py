@@ -250,7 +250,10 @@ def pump_plant(penstock, t_eval, P_g=(-0.9, -0.9), h_0=(1.0, 1.0), t_step=5.0, p
     (P_g[0], h_0[0]) and stepped to (P_g[1], h_0[1]) at t_step. `penstock`
     is "rigid", "travelling_wave" or "lumped_tanh"; `shaft` "internal" (the
     speed settles where P_p = -P_g) or "external" (speed omega_shaft).
-    Returns dict of PUMP_OUTPUTS on t_eval."""
+    Returns dict of PUMP_OUTPUTS on t_eval; at t_step itself those that
+    depend on h_0 algebraically (eta_total, omega_best, P_pump_min/max) are
+    the values before the step, as a host reads them at that communication
+    point before it sets the new input."""
     sys = PumpSystem(penstock, p, shaft, omega_shaft, tanh_order)
     p, Z_0, T_e = sys.p, sys.Z_0, sys.p["T_e"]
 
@@ -304,13 +307,13 @@ def pump_plant(penstock, t_eval, P_g=(-0.9, -0.9), h_0=(1.0, 1.0), t_step=5.0, p
             for i in np.flatnonzero(inside):
                 extra[:, i] = algebra(t_eval[i], Y[:, i], None)[:3]
             y = sol.y[:, -1]
-    return _outputs(p, t_eval, Y, extra, inputs)
+    return _outputs(p, t_eval, Y, extra, [h_0[0] if t <= t_step else h_0[1] for t in t_eval])
 
 
-def _outputs(p, t, Y, extra, inputs):
+def _outputs(p, t, Y, extra, h0):
     omega, q_hr, x_st, q_p = Y[:4]
     q_in, h_j, h = extra
-    h0 = np.array([inputs(tt)[1] for tt in t])
+    h0 = np.asarray(h0)
     P_p = np.array([absorbed_power(a, b, p) for a, b in zip(q_p, omega)])
     P_R = eta_R(p) * p["rho"] * p["g_grav"] * p["Q_Rt"] * p["H_Rt"]
     limits = np.array([power_limits(v, p) for v in h0])

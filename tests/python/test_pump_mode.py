@@ -24,10 +24,12 @@ HEADS = [0.8, 1.0, 1.2]
 STEADY = ["omega", "q", "q_hr", "q_in", "x_st", "h", "h_j", "P_m", "T_m", "eta_h", "eta_total"]
 
 
-def ratios():
-    """Five phi/phi_b inside the zone [phi_lo, phi_hi], ends excluded."""
-    p = rp.PUMP_DEFAULTS
-    return np.linspace(p["phi_lo"], p["phi_hi"], 7)[1:-1]
+def zone_speeds(h_0):
+    """Five speeds inside the zone at h_0 (phi/phi_b in [phi_lo, phi_hi], the
+    absorbed power at most P_pump_rated), ends excluded."""
+    lo, hi = rp.power_limits(h_0)
+    ends = [rp.equilibrium_speed(P, h_0) for P in (lo, hi)]
+    return np.linspace(*ends, 7)[1:-1]
 
 
 def pumping_at(fmu_path, omega, h_0, names, penstock="rigid", tolerance=1e-10):
@@ -43,7 +45,7 @@ def pumping_at(fmu_path, omega, h_0, names, penstock="rigid", tolerance=1e-10):
 
 
 def numbers(message):
-    return [float(x) for x in re.findall(r"[-+]?\d+\.\d+(?:[eE][-+]?\d+)?|[-+]?\d+(?:[eE][-+]?\d+)", message)]
+    return [float(x) for x in re.findall(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?", message)]
 
 
 def names_value(message, value, tol):
@@ -73,15 +75,13 @@ def test_steady_pump_against_the_closed_form(fmu_path, h_0):
     t = 0 and after 2 s (equilibrium), to 1e-9."""
     p = rp.PUMP_DEFAULTS
     F = p["f_p1"] + p["f_p2"]
-    for x in ratios():
-        omega = rp.zone_speed(x, h_0)
+    for omega in zone_speeds(h_0):
         q_p = rp.steady_flow(omega, h_0)
         P_p = rp.absorbed_power(q_p, omega)
         want = dict(omega=omega, q=-q_p, q_hr=-q_p, q_in=-q_p, x_st=h_0 + p["f_p2"] * q_p ** 2,
                     h_j=h_0 + p["f_p2"] * q_p ** 2, h=h_0 + F * q_p ** 2, P_m=-P_p,
                     T_m=-P_p / omega, eta_h=rp.efficiency(q_p, omega),
                     eta_total=q_p * h_0 * rp.power_scale() / P_p)
-        assert abs(q_p / omega / p["phi_b"] - x) < 1e-12  # the closed forms agree
         for when in pumping_at(fmu_path, omega, h_0, STEADY):
             for k, v in want.items():
                 assert abs(when[k] - v) < 1e-9, (h_0, omega, k, when[k], v)
@@ -91,7 +91,7 @@ def test_zero_flow_speed(fmu_path):
     """q_p^2 is linear in omega^2 (affinity law plus quadratic losses); the
     FMU's steady flows at five speeds extrapolate to zero flow at
     sqrt(h_0/h_so) = 0.8639 (h_0 = 1): below it no flow is possible."""
-    omegas = [rp.zone_speed(x, 1.0) for x in ratios()]
+    omegas = zone_speeds(1.0)
     q = [-pumping_at(fmu_path, w, 1.0, ["q"])[0]["q"] for w in omegas]
     slope, offset = np.polyfit(np.square(omegas), np.square(q), 1)
     residual = np.square(q) - (slope * np.square(omegas) + offset)
@@ -123,17 +123,23 @@ def test_power_limits_are_zero_in_generating_mode(fmu_path):
 @pytest.mark.parametrize("h_0", HEADS)
 def test_local_exponent(fmu_path, h_0):
     """d ln P_p/d ln omega from central differences of the FMU's steady
-    power (relative step 1e-4: truncation ~1e-8) against the closed form at
-    the zone's five speeds, and 4.16 at omega = 1, h_0 = 1 (inside [3.5, 4.5],
+    power (relative step 1e-4) against the same differences of the closed
+    form (to 1e-7; the FMU's power is good to ~1e-12) and against its
+    derivative by hand (to 1e-5, the differences' truncation) at the zone's
+    five speeds, and 4.16 at omega = 1, h_0 = 1 (inside [3.5, 4.5],
     far from the 3 of a static head). Over the zone it is a function of
     phi/phi_b alone (affinity): 5.31 at phi_lo falling to 3.68 at phi_hi, so
     it lies within [3.5, 4.5] only from phi/phi_b = 0.904 up; never near 3."""
-    points = [rp.zone_speed(x, h_0) for x in ratios()] + ([1.0] if h_0 == 1.0 else [])
+    points = list(zone_speeds(h_0)) + ([1.0] if h_0 == 1.0 else [])
     d = 1e-4
     for omega in points:
-        P = [-pumping_at(fmu_path, omega * f, h_0, ["P_m"])[0]["P_m"] for f in (1 - d, 1 + d)]
-        exponent = (math.log(P[1]) - math.log(P[0])) / (math.log1p(d) - math.log1p(-d))
-        assert abs(exponent - rp.local_exponent(omega, h_0)) < 1e-6, (omega, exponent)
+        speeds = [omega * (1 - d), omega * (1 + d)]
+        P = [-pumping_at(fmu_path, w, h_0, ["P_m"])[0]["P_m"] for w in speeds]
+        P_ref = [rp.steady_power(w, h_0) for w in speeds]
+        exponent, ref = ((math.log(b) - math.log(a)) / (math.log1p(d) - math.log1p(-d))
+                         for a, b in (P, P_ref))
+        assert abs(exponent - ref) < 1e-7, (omega, exponent, ref)
+        assert abs(ref - rp.local_exponent(omega, h_0)) < 1e-5, (omega, ref)
         assert 3.5 < exponent < 5.5, (h_0, omega, exponent)
     if h_0 == 1.0:
         assert round(exponent, 2) == 4.16 and 3.5 <= exponent <= 4.5
@@ -167,12 +173,14 @@ def me_jacobian(make_model, model_description, params, inputs):
 
 
 def speed_eigenvalue(A, names):
-    """The eigenvalue the speed state takes part in most (participation factor)."""
+    """The eigenvalue the speed state takes part in most (participation
+    factor), of a complex pair the one with positive imaginary part."""
     lam, R = np.linalg.eig(A)
     L = np.linalg.inv(R)
     k = names.index("omega") if isinstance(names, list) else names
     share = np.abs(L[:, k] * R[k, :])
-    return lam[int(np.argmax(share))]
+    best = lam[int(np.argmax(share))]
+    return complex(best.real, abs(best.imag))
 
 
 def damped_mode(t, dev):
@@ -345,15 +353,19 @@ def test_discard_above_the_rating(fmu_path):
 
 def test_discard_when_the_flow_reverses(fmu_path):
     """With the zone's lower bound at 0 only the flow's own sign stops the
-    run: a reservoir rise above the shut-off head (h_0 1.0 -> 1.5 > h_so =
-    1.34 at omega ~ 0.99) drives q_p to zero."""
+    run: the converter stops absorbing (P_g 0.9 -> 0), the pump coasts down
+    until its shut-off head no longer holds h_0 and the flow reverses; the
+    message names q_p, its value (<= 0, small) and the bound 0."""
     params = dict(PUMP, h_0=1.0, phi_lo=0.0, penstock_model=PENSTOCKS["rigid"])
     with CoSimulation(fmu_path, params, dict(P_g=-0.9)) as cs:
-        run = cs.run(["omega", "q"], 60.0, 0.1, events={1.0: dict(h_0=1.5)})
+        run = cs.run(["omega", "q"], 60.0, 0.1, events={1.0: dict(P_g=0.0)})
     assert run.discarded
     message = run.messages[-1]
-    assert "q_p" in message, message
-    assert abs(run.values["q"][-1]) < 1e-3, run.values["q"][-1]
+    assert "q_p" in message and "<= 0" in message, message
+    assert any(-1e-2 <= x < 0 for x in numbers(message)), message
+    # The plant stays at the last accepted step, just before the reversal.
+    assert 0 < -run.values["q"][-1] < 1e-2, run.values["q"][-1]
+    assert run.values["omega"][-1] < rp.zero_flow_speed(1.0)
 
 
 def test_state_restores_bit_identically(fmu_path):

@@ -1,8 +1,9 @@
 """The pump's steady map (docs/model.md §16): absorbed power, flow and
 efficiency against speed at reservoir heads 0.8, 1.0 and 1.2 pu, from the
-FMU's own steady states (operating_mode = 2, external shaft at each speed),
-with the operating zone (phi/phi_b in [phi_lo, phi_hi]) and the motor rating
-marked.
+FMU's own steady states (operating_mode = 2, external shaft at each speed).
+The FMU starts only inside the operating zone (phi/phi_b in [phi_lo, phi_hi],
+absorbed power at most P_pump_rated), so the curves beyond it are the closed
+form of docs/model.md §16.3 (vshp.reference_pump), drawn thin and dotted.
 
     vshp pump-map --figures docs/figures
 """
@@ -13,12 +14,13 @@ import pathlib
 import numpy as np
 
 from .. import fmu_path
+from .. import reference_pump as rp
 from ..fmu import CoSimulation, InitialisationError
 from ..paper.plots import figure, legend_below, save, style_axes
 
 HEADS = [0.8, 1.0, 1.2]
 NAMES = ["P_m", "q", "eta_h", "P_pump_min", "P_pump_max", "omega_best"]
-SPEEDS = np.round(np.arange(0.78, 1.2201, 0.005), 6)
+SPEEDS = np.round(np.arange(0.76, 1.2201, 0.002), 6)
 
 
 def steady(fmu, h_0, omega):
@@ -46,30 +48,34 @@ def pump_map(fmu):
     return rows
 
 
-def pump_map_figure(rows, path, phi_b=0.65, P_rated=1.1):
+def pump_map_figure(rows, path):
+    p = rp.PUMP_DEFAULTS
     fig, axes = figure(3, 1, figsize=(7.5, 8.5), sharex=True)
     for (h_0, r), colour in zip(rows.items(), ["tab:blue", "tab:green", "tab:red"]):
         omega, P, q, eta = r[:, 0], r[:, 1], r[:, 2], r[:, 3]
-        lo, hi = r[0, 4], r[0, 5]
-        inside = (P >= lo - 1e-9) & (P <= hi + 1e-9)
-        for ax, y in zip(axes, (P, q, eta)):
-            ax.plot(omega, y, color=colour, lw=0.8, ls=":")
-            ax.plot(omega[inside], y[inside], color=colour, lw=2.0,
-                    label=f"h_0 = {h_0}: zone" if ax is axes[0] else None)
-        axes[0].plot(omega[inside][[0, -1]], P[inside][[0, -1]], "o", color=colour, ms=5)
-        if h_0 == HEADS[0]:
-            axes[1].plot(SPEEDS, phi_b * SPEEDS, color="0.6", lw=0.6)
-        axes[0].plot(r[0, 6], np.interp(r[0, 6], omega, P), "*", color=colour, ms=9)
-    axes[0].axhline(P_rated, color="k", ls="--", lw=1.0, label="motor rating P_pump_rated")
+        w = SPEEDS[SPEEDS > rp.zero_flow_speed(h_0, p) + 1e-3]
+        closed = np.array([(rp.steady_power(x, h_0, p), rp.steady_flow(x, h_0, p),
+                            rp.efficiency(rp.steady_flow(x, h_0, p), x, p)) for x in w])
+        for k, (ax, y) in enumerate(zip(axes, (P, q, eta))):
+            ax.plot(w, closed[:, k], color=colour, lw=0.8, ls=":")
+            ax.plot(omega, y, color=colour, lw=2.2, label=f"h_0 = {h_0}" if k == 0 else None)
+            ax.plot(omega[[0, -1]], y[[0, -1]], "o", color=colour, ms=5)
+        best = r[0, 6]
+        axes[0].plot(best, rp.steady_power(best, h_0, p), "*", color=colour, ms=10)
+    axes[0].axhline(p["P_pump_rated"], color="k", ls="--", lw=1.0,
+                    label="motor rating P_pump_rated")
+    axes[1].plot(SPEEDS, p["phi_b"] * SPEEDS, color="0.6", lw=0.8,
+                 label="best-efficiency flow phi_b*omega")
     style_axes(axes[0], ylabel="absorbed power P_p (pu)",
-               title="Pump mode, steady states of VSHP.fmu (external shaft)")
+               title="Pump mode: steady states of VSHP.fmu (external shaft)")
     style_axes(axes[1], ylabel="pump flow q_p (pu)")
     style_axes(axes[2], xlabel="speed omega (pu)", ylabel="efficiency eta_p")
-    axes[1].text(0.99, 0.04, "grey: best-efficiency flow phi_b*omega", transform=axes[1].transAxes,
-                 ha="right", fontsize=8)
-    axes[0].text(0.01, 0.96, "dots: zone limits (phi/phi_b = phi_lo, phi_hi or the rating);"
-                 " stars: omega_best", transform=axes[0].transAxes, va="top", fontsize=8)
-    legend_below(fig, ncol=4, fontsize=8)
+    axes[0].set_ylim(0.0, 1.8)
+    axes[2].set_ylim(0.8, 0.93)
+    axes[0].text(0.01, 0.97, "thick: the FMU inside the zone; dots: its limits (phi_lo, phi_hi "
+                 "or the rating);\nstars: omega_best; dotted: closed form outside the zone",
+                 transform=axes[0].transAxes, va="top", fontsize=8)
+    legend_below(fig, ncol=5, fontsize=8)
     save(fig, path, dpi=120)
 
 

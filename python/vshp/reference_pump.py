@@ -131,9 +131,10 @@ class _Segment:
     """W+ and W- of the travelling wave over one interval of length T_e,
     tabulated at Chebyshev points and read back by barycentric interpolation
     (the solution is smooth inside: the interval ends are where the kinks of
-    an input step arrive)."""
+    an input step arrive). 36 points: with 24 the tables' error added up
+    to 2e-7 in h over 300 s (2400 round trips), with 36 it is below 3e-8."""
 
-    N = 24
+    N = 36
 
     def __init__(self, t0, t1, wp, wm):
         self.t0, self.t1 = t0, t1

@@ -55,17 +55,21 @@ def names_value(message, value, tol):
 
 # --- Closed forms ----------------------------------------------------------------
 
-def test_design_point_of_the_spec():
+def test_design_point_of_the_spec(fmu_path):
     """At h_0 = 1, omega = 1: q_p = 0.650, P_p = 0.952, exponent 4.16, the
     zero-flow speed 0.864, the zone at h_0 = 1 [0.933, 1.085] (P_p 0.69-1.31)
-    and at h_0 = 0.8 [0.835, 0.970] (docs/model.md §16)."""
-    assert round(rp.steady_flow(1.0, 1.0), 3) == 0.650
-    assert round(rp.steady_power(1.0, 1.0), 3) == 0.952
+    and at h_0 = 0.8 [0.835, 0.970] (docs/model.md §16); the FMU's steady
+    pump at omega = 1 on the closed form to 1e-9."""
+    q_p, P_p = rp.steady_flow(1.0, 1.0), rp.steady_power(1.0, 1.0)
+    assert round(q_p, 3) == 0.650 and round(P_p, 3) == 0.952
     assert round(rp.local_exponent(1.0, 1.0), 2) == 4.16
     assert round(rp.zero_flow_speed(1.0), 3) == 0.864
     assert [round(rp.zone_speed(x, 1.0), 3) for x in (0.75, 1.2)] == [0.933, 1.085]
     assert [round(rp.zone_speed(x, 0.8), 3) for x in (0.75, 1.2)] == [0.835, 0.970]
-    assert [round(rp.steady_power(rp.zone_speed(x, 1.0), 1.0), 2) for x in (0.75, 1.2)] == [0.69, 1.31]
+    edges = [rp.steady_power(rp.zone_speed(x, 1.0), 1.0) for x in (0.75, 1.2)]
+    assert [round(P, 2) for P in edges] == [0.69, 1.31]
+    for got in pumping_at(fmu_path, 1.0, 1.0, ["q", "P_m"]):
+        assert abs(got["q"] + q_p) < 1e-9 and abs(got["P_m"] + P_p) < 1e-9, got
 
 
 @pytest.mark.parametrize("h_0", HEADS)
@@ -259,7 +263,10 @@ def test_transient_against_scipy(fmu_path, penstock, case):
     ones relative to their base) of vshp.reference_pump.pump_plant."""
     c = CASES[case]
     t = np.round(np.arange(0.0, 300.0 + 1e-9, 0.1), 10)
-    ref = rp.pump_plant(penstock, t, P_g=c["P_g"], h_0=c["h_0"], t_step=5.0)
+    # The wave reference at 1e-12: at 1e-10 its own error grows to 1.2e-6 in h over
+    # 300 s (2400 round trips of the wave); at 1e-12 it is within 3e-8 of 1e-13.
+    tight = dict(rtol=1e-12, atol=1e-14) if penstock == "travelling_wave" else {}
+    ref = rp.pump_plant(penstock, t, P_g=c["P_g"], h_0=c["h_0"], t_step=5.0, **tight)
     params = dict(PUMP, penstock_model=PENSTOCKS[penstock], h_0=c["h_0"][0])
     step = {"P_g": c["P_g"][1]} if case == "power_step" else {"h_0": c["h_0"][1]}
     with CoSimulation(fmu_path, params, dict(P_g=c["P_g"][0]), 1e-10) as cs:

@@ -571,10 +571,12 @@ impl Simulator {
             }
             Outcome::Stopped { t } => {
                 self.t = t;
-                let reason = self.ode.stop.take().unwrap_or(StopReason::NotFinite);
+                // The message names the time of the values it quotes; the
+                // plant stays at the last accepted time t.
+                let (reason, seen) = self.ode.stop.take().unwrap_or((StopReason::NotFinite, t));
                 Err(StepError {
                     t,
-                    message: describe(&reason, &self.ode.p, t),
+                    message: describe(&reason, &self.ode.p, seen),
                 })
             }
             Outcome::Failed { t } => {
@@ -682,6 +684,6 @@ fn describe(reason: &StopReason, p: &Parameters, t: f64) -> String {
              (valid: -P_pump_rated <= P_g < 0 in pump mode)",
             -P_g, p.pump.P_rated
         ),
-        StopReason::NotFinite => format!("the plant state became non-finite after t = {t} s"),
+        StopReason::NotFinite => format!("the plant state became non-finite at t = {t} s"),
     }
 }

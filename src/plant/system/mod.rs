@@ -134,7 +134,9 @@ pub struct PlantOde {
     /// setting changed one or more wave travel times earlier): internal steps
     /// land on them and the history is not interpolated across them.
     pub(crate) pending: VecDeque<f64>,
-    pub(crate) stop: Option<StopReason>,
+    /// Why and when (the end of the internal step that crossed, whose
+    /// values the reason holds) the plant stopped.
+    pub(crate) stop: Option<(StopReason, f64)>,
     /// The anti-windup rule's discrete state (located switches).
     pub windup: Windup,
     /// The opening of the initial equilibrium: the droop's load reference.
@@ -328,7 +330,7 @@ impl OdeSystem for PlantOde {
     fn accept(&mut self, step: &dyn DenseOutput) -> Flow {
         let (t0, h) = (step.t0(), step.h());
         if let Some(reason) = self.check(t0 + h, step.x1()) {
-            self.stop = Some(reason);
+            self.stop = Some((reason, t0 + h));
             return Flow::Stop;
         }
         if self.travelling_wave() {

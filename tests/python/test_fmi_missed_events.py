@@ -9,6 +9,7 @@ changes sign. The same host through the FMI 3.0 archive is warned in FMI
 3.0's names."""
 
 import ctypes
+import re
 
 import numpy as np
 import pytest
@@ -113,7 +114,7 @@ def test_a_host_that_ignores_state_events_is_warned_once(make_model, euler):
     omega_ignored, changes = euler(m, OVERLOAD, handle_events=False)
     assert changes >= 2
     [w] = warnings(m)
-    assert w.startswith("fmi2CompletedIntegratorStep: event indicator ")
+    assert re.match(r"fmi2CompletedIntegratorStep: event indicator z\[[0-8]\] ", w), w
     for words in ("changed sign between t = ", "without fmi2EnterEventMode: this host does "
                   "not handle state events", "results can be wrong", "Co-Simulation"):
         assert words in w, f"{words!r} not in {w!r}"
@@ -164,7 +165,7 @@ def test_an_fmi3_host_that_ignores_state_events_is_warned_in_fmi3_names(euler, t
         _, changes = euler(m, OVERLOAD, handle_events=False)
         assert changes >= 2
         [w] = warnings(m)
-        assert w.startswith("fmi3CompletedIntegratorStep: event indicator ")
+        assert re.match(r"fmi3CompletedIntegratorStep: event indicator event_indicator_[1-9] ", w), w
         for words in ("without fmi3EnterEventMode: this host does not handle state events",
                       "call fmi3EnterEventMode and fmi3UpdateDiscreteStates there"):
             assert words in w, f"{words!r} not in {w!r}"

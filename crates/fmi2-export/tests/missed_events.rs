@@ -360,9 +360,13 @@ fn ignoring_host_is_warned_once<A: Abi>() {
         "fmi2" => "fmi2NewDiscreteStates",
         _ => "fmi3UpdateDiscreteStates",
     };
+    let which = match p {
+        "fmi2" => "z[0]",
+        _ => "event_indicator_1",
+    };
     for words in [
         format!(
-            "{p}CompletedIntegratorStep: event indicator 0 (the level reaching 0.45) changed sign"
+            "{p}CompletedIntegratorStep: event indicator {which} (the level reaching 0.45) changed sign"
         ),
         "between t = 0.5 s and t = 0.6".into(),
         format!("without {p}EnterEventMode: this host does not handle state events"),

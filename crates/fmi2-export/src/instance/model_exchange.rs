@@ -2,7 +2,9 @@
 //! the event indicators and the modes of the host's integration.
 
 use super::{Instance, Refused};
+use crate::build_shared::event_indicator_name;
 use crate::model::FmuModel;
+use crate::version::Version;
 use crate::state_machine::{Func, Interface, State, Status};
 
 /// fmi2EventInfo of fmi2NewDiscreteStates.
@@ -117,9 +119,15 @@ impl<M: FmuModel> Instance<M> {
         let enter = self.name(Func::EnterEventMode);
         let update = self.name(Func::NewDiscreteStates);
         let SignChange { k, from, to } = c;
+        // As each version names it: FMI 2.0 by its place in the array
+        // fmi2GetEventIndicators fills, FMI 3.0 by its variable.
+        let which = match self.version {
+            Version::Fmi2 => format!("event indicator z[{k}]"),
+            Version::Fmi3 => format!("event indicator {}", event_indicator_name(k)),
+        };
         let what = match self.sim.model.event_indicator_meaning(k) {
-            Some(meaning) => format!("event indicator {k} ({meaning})"),
-            None => format!("event indicator {k}"),
+            Some(meaning) => format!("{which} ({meaning})"),
+            None => which,
         };
         self.logging.log(
             Status::Warning,

@@ -4,8 +4,8 @@
 use super::{Instance, Refused};
 use crate::build_shared::event_indicator_name;
 use crate::model::FmuModel;
-use crate::version::Version;
 use crate::state_machine::{Func, Interface, State, Status};
+use crate::version::Version;
 
 /// fmi2EventInfo of fmi2NewDiscreteStates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -2,8 +2,10 @@
 //! the event indicators and the modes of the host's integration.
 
 use super::{Instance, Refused};
+use crate::build_shared::event_indicator_name;
 use crate::model::FmuModel;
 use crate::state_machine::{Func, Interface, State, Status};
+use crate::version::Version;
 
 /// fmi2EventInfo of fmi2NewDiscreteStates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -16,7 +18,8 @@ pub struct EventInfo {
 }
 
 /// Watches for the state events a host steps over: a sign change of an
-/// event indicator that the host does not follow with fmi2EnterEventMode.
+/// event indicator that the host does not follow with fmi2EnterEventMode
+/// (fmi3EnterEventMode: the warning names the instance's own functions).
 /// The model's discrete state is then never updated, so its results are
 /// silently wrong; the first such change is logged as a warning.
 ///
@@ -112,22 +115,30 @@ impl<M: FmuModel> Instance<M> {
     /// message explains. A warning status would also stop hosts that treat
     /// anything but fmi2OK as failure, on a message they may not show.
     fn warn_missed_event(&self, c: SignChange, t: f64) {
-        let f = Func::CompletedIntegratorStep;
+        let f = self.name(Func::CompletedIntegratorStep);
+        let enter = self.name(Func::EnterEventMode);
+        let update = self.name(Func::NewDiscreteStates);
         let SignChange { k, from, to } = c;
+        // As each version names it: FMI 2.0 by its place in the array
+        // fmi2GetEventIndicators fills, FMI 3.0 by its variable.
+        let which = match self.version {
+            Version::Fmi2 => format!("event indicator z[{k}]"),
+            Version::Fmi3 => format!("event indicator {}", event_indicator_name(k)),
+        };
         let what = match self.sim.model.event_indicator_meaning(k) {
-            Some(meaning) => format!("event indicator {k} ({meaning})"),
-            None => format!("event indicator {k}"),
+            Some(meaning) => format!("{which} ({meaning})"),
+            None => which,
         };
         self.logging.log(
             Status::Warning,
             &format!(
                 "{f}: {what} changed sign between t = {from} s and t = {to} s, and the step to \
-                 t = {t} s was completed without fmi2EnterEventMode: this host does not handle \
-                 state events. The model's switches at them are not made (neither this one nor \
-                 any later one, which is not reported again), so its results can be wrong from \
-                 here on. Locate each sign change and call fmi2EnterEventMode and \
-                 fmi2NewDiscreteStates there, as a host with event handling does, or use the \
-                 FMU's Co-Simulation, which handles its events itself."
+                 t = {t} s was completed without {enter}: this host does not handle state \
+                 events. The model's switches at them are not made (neither this one nor any \
+                 later one, which is not reported again), so its results can be wrong from here \
+                 on. Locate each sign change and call {enter} and {update} there, as a host with \
+                 event handling does, or use the FMU's Co-Simulation, which handles its events \
+                 itself."
             ),
         );
     }
@@ -210,9 +221,10 @@ impl<M: FmuModel> Instance<M> {
             Ok(Some(reason)) => {
                 *terminate = true;
                 let t = self.sim.time;
+                let name = self.name(f);
                 self.logging.log(
                     Status::Warning,
-                    &format!("{f}: terminateSimulation at t = {t}: {reason}"),
+                    &format!("{name}: terminateSimulation at t = {t}: {reason}"),
                 );
                 Status::Warning
             }

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 
-from vshp.grid import baseline, checks, master, reserves
+from vshp.grid import baseline, checks, master, pumping, reserves
 from vshp.grid.grid import Converter, Grid, Machine
 from vshp.grid.master import Spec
 from vshp.grid.nordic44 import TRIP_BUS, Nordic44
@@ -102,14 +102,16 @@ PUMP = dict(p0=master.P_PUMP, plant=master.PUMP_PLANT)
 
 def test_pumping_fcrd_search_brackets_its_capacity_within_the_headroom():
     """The pumping unit's FCR-D: a pass at its capacity and a fail 5 % above, run again
-    here; the capacity no more than its headroom down to P_pump_min; at the end of the
+    here; the capacity no more than its headroom down to the converter's floor
+    P_pump_min*(1 + pump_margin), within the tests' 1 % tolerance; at the end of the
     test the droop's closed form (the capacity exactly, at 49.5 Hz), i.e. the unit
     absorbs less by the capacity, and its speed has fallen."""
     row = reserves.search_row((N44, "FCR-D", "vshp", 1, 6.0, 1, 1.0, master.P_PUMP,
                                master.PUMPING))
     assert row["operating_mode"] == master.PUMPING
     c = row["capacity_mw"] / reserves.S_H_MW
-    assert 0 < c <= -master.P_PUMP - row["P_pump_min"]
+    floor = row["P_pump_min"] * (1 + pumping.pump_margin())
+    assert 0 < c <= (-master.P_PUMP - floor) / reserves.REACHED
     at = reserves.fcrd_vshp(1, 6.0, c, **PUMP)
     assert at["pass"] and not reserves.fcrd_vshp(1, 6.0, c * reserves.FAIL_ABOVE, **PUMP)["pass"]
     tr = at["trace"]

@@ -131,7 +131,8 @@ def test_pump_low_limit_is_named_only_when_reached():
         trace = {"t": t, "dp": np.where(t > 1.0, up, 0.0), "g": np.ones_like(t),
                  "omega": np.full_like(t, 0.85)}
         limits = reserves.active_limits(trace, up, -0.9, 1.0, pump=(0.7, 1.1))
-        assert limits == (["pump's low limit (P_pump_min)"] if named else [])
+        assert limits == (["the converter's floor, P_pump_min·(1 + pump_margin)"] if named
+                          else [])
 
 
 def _pump_row(energy, p_max, p_min, p0=-0.9):
@@ -158,7 +159,7 @@ def test_pump_reserve_verdicts_compare_per_T_a():
 
     def row(unit, mode, T_a, mw, p0):
         return {"product": "FFR", "unit": unit, "operating_mode": mode, "T_a": T_a,
-                "capacity_mw": mw, "p0": p0, "P_pump_min": 0.7 if mode == 2 else None,
+                "capacity_mw": mw, "p0": p0, "P_floor": 0.7 if mode == 2 else None,
                 "pass_at_capacity": True if mw else None, "fail_above": True}
 
     rows = [row("vshp", 2, 6.0, 15.0, -0.9), row("vshp", 1, 6.0, 10.0, 0.9),

@@ -151,7 +151,8 @@ def pump_response(row, p_pump_min=None, p_pump_max=None) -> dict:
 def pump_reserve_verdicts(rows) -> dict:
     """Per product and T_a: the pumping unit's capacity against the same unit
     generating and against the fixed-speed pump, and how much of its headroom down to
-    P_pump_min (the absorbed power's low limit) it sells. Per product: in how many
+    its converter's floor `P_floor` (P_pump_min, the absorbed power's low limit, with
+    the converter's margin) it sells. Per product: in how many
     T_a the pump offers more than the generating unit, the spread of each over T_a,
     whether the fixed-speed pump's is zero and every search brackets its capacity."""
     out = {}
@@ -163,7 +164,7 @@ def pump_reserve_verdicts(rows) -> dict:
         per = []
         for T_a in sorted(set(pump) & set(gen)):
             p, g = pump[T_a], gen[T_a]
-            head_mw = (-p["p0"] - p["P_pump_min"]) * 100.0
+            head_mw = (-p["p0"] - p["P_floor"]) * 100.0
             per.append({"T_a": T_a, "pump_mw": p["capacity_mw"], "gen_mw": g["capacity_mw"],
                         "difference_mw": p["capacity_mw"] - g["capacity_mw"],
                         "headroom_mw": head_mw,

@@ -74,6 +74,17 @@ def limits(T_as=T_AS) -> dict:
     return {T_a: reserves.pump_limits(T_a, P_PUMP, PUMP_PLANT) for T_a in T_as}
 
 
+def pump_margin() -> float:
+    """The converter's `pump_margin` (its default, which every run here uses): the
+    fraction of the zone's limits it keeps its command inside."""
+    from fmpy import read_model_description
+
+    from .unit import CONVERTER_FMU
+
+    md = read_model_description(str(CONVERTER_FMU))
+    return float(next(v.start for v in md.modelVariables if v.name == "pump_margin"))
+
+
 def case_key(case) -> str:
     """A reserve search's name in the saved results (resume)."""
     return "-".join(map(str, case))
@@ -142,7 +153,10 @@ def reserve_rows(data) -> list[dict]:
     keep = ("system", "product", "unit", "turbine", "T_a", "p0", "operating_mode",
             "P_pump_min", "P_pump_max", "speed_reference", "h_0", "capacity_mw",
             "pass_at_capacity", "fail_above", "limited_by", "trials", "rig_capacity_mw")
-    rows = [{**{k: r.get(k) for k in keep}, **_speed_at_capacity(r), "study": STUDY}
+    m = pump_margin()
+    rows = [{**{k: r.get(k) for k in keep}, **_speed_at_capacity(r), "study": STUDY,
+             # The converter's floor of absorbed power: the zone's, the margin inside.
+             "P_floor": None if r.get("P_pump_min") is None else r["P_pump_min"] * (1 + m)}
             for r in data["reserves"]]
     for row, r in zip(rows, data["reserves"]):
         if r.get("failing") and r.get("fail_above") is not None:

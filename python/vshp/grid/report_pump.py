@@ -12,7 +12,7 @@ import re
 
 from . import conclusions, master, pumping
 from .report import METRIC_NAME, _metrics_table, f
-from .reserves import C_MAX, FAIL_ABOVE, FFR, FCRD, S_H_MW
+from .reserves import C_MAX, CONVERTER_P_MAX, FAIL_ABOVE, FFR, FCRD, S_H_MW
 
 HEADING = "## Pumping"
 BEFORE = {pumping.IEEE14: "## Set-up", pumping.N44: "## Run time"}
@@ -97,10 +97,12 @@ def trip_part(rows) -> str:
 
 def setup_text(system, limits) -> str:
     lo, hi = limits[min(limits)]
+    m = pumping.pump_margin()
     t = (f"The unit pumps at {-master.P_PUMP:g} pu absorbed (VSHP `operating_mode` 2, "
          f"P_g = P_ref = {master.P_PUMP:g}): its converter keeps the absorbed power within "
          f"VSHP's P_pump_min {lo:.3f} and P_pump_max {hi:.3f} pu (the zone's speed limits "
-         f"at h_0 = 1), and droop, virtual inertia and FFR act with the generating "
+         f"at h_0 = 1), the fraction `pump_margin` = {m:g} inside them (between "
+         f"{lo * (1 + m):.3f} and {min(hi * (1 - m), CONVERTER_P_MAX):.3f} pu), and droop, virtual inertia and FFR act with the generating "
          f"formula, so that a frequency fall lowers the absorbed power. ANDES 2.0.0's "
          f"converter model (REECA1) cannot absorb active power (its active-current floor is "
          f"a constant 0), so the pumping unit's grid side is a constant-power load at the "
@@ -150,7 +152,7 @@ def _timing(data) -> str:
 
 def reserve_table(rows) -> str:
     t = ("| product | T_a (s) | unit | dispatch (pu) | capacity (MW) | headroom to "
-         "P_pump_min (MW) | ω min, end at it | passes at it | fails 5 % above | limited by "
+         "the floor (MW) | ω min, end at it | passes at it | fails 5 % above | limited by "
          "| trials |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         if r["unit"] == master.FIXED_PUMP:
@@ -158,8 +160,8 @@ def reserve_table(rows) -> str:
         else:
             mode = "pumping" if r["operating_mode"] == master.PUMPING else "generating"
             name, ta = f"VSHP {r['turbine']} {mode}", f"{r['T_a']:g}"
-        head = ("–" if r.get("P_pump_min") is None else
-                f"{(-r['p0'] - r['P_pump_min']) * S_H_MW:.1f}")
+        head = ("–" if r.get("P_floor") is None else
+                f"{(-r['p0'] - r['P_floor']) * S_H_MW:.1f}")
         t += (f"| {r['product']} | {ta} | {name} | {r['p0']:+g} | {r['capacity_mw']:.1f} | "
               f"{head} | {f(r.get('omega_min_at_capacity'), 4)}, "
               f"{f(r.get('omega_end_at_capacity'), 4)} | {_yes(r['pass_at_capacity'])} | "
@@ -175,7 +177,7 @@ def reserve_lines(rows) -> str:
             f"T_a {x['T_a']:g} s: pumping {x['pump_mw']:.1f} MW against generating "
             f"{x['gen_mw']:.1f} MW ({x['difference_mw']:+.1f} MW), "
             f"{100 * x['headroom_share']:.0f} % of its {x['headroom_mw']:.1f} MW headroom to "
-            f"P_pump_min"
+            f"the converter's floor"
             + ("" if x["omega_min"] is None else f", its speed down to {x['omega_min']:.4f}")
             for x in v["per_T_a"])
         t += (f"- {product}: {per}. Pumping offers more than generating in {v['pump_more']} "
@@ -200,7 +202,8 @@ def n44_section(data) -> str:
           f"{FFR.f_activation_hz:g} Hz, FCR-D up on the rig with the step to "
           f"{FCRD.f_step_hz:g} Hz), the capacity searched up to {C_MAX * S_H_MW:g} MW until "
           f"a pass and a fail are at most {100 * (FAIL_ABOVE - 1):g} % apart. Pumping, the "
-          f"reserve up is absorbing less; its headroom is the dispatch minus P_pump_min. The "
+          f"reserve up is absorbing less; its headroom is the dispatch minus the converter's "
+          f"floor P_pump_min·(1 + pump_margin). The "
           f"speed guard is off and the FCR-D criterion on it with it (the zone's speed limits "
           f"stop the run instead: a stall fails the test); the shaft's kinetic energy flows to "
           f"the water as the speed falls, so the grid sees the command, not the shaft.\n\n")

@@ -287,13 +287,13 @@ G_RATE = baseline.PLANT["g_rate"]
 def active_limits(trace, capacity, p0, t_demand=T_STEP, pump=None) -> list[str]:
     """What bound the unit in a test: its speed guard, its gate's limit or rate, the
     capability bound P_avail on the sustained power, the converter's rating; pumping
-    (`pump` = (P_pump_min, P_pump_max)), the pump's low limit: the absorbed power
-    down to within 1 % of P_pump_min."""
+    (`pump` = the converter's floor and ceiling of absorbed power, the pump's zone
+    with its margin), the floor: the absorbed power down to within 1 % of it."""
     t, out = trace["t"], []
     if pump is not None:
         # The guide vanes stand at g_pump and the guard is off: only the zone binds.
         if len(t) and -(p0 + np.nanmax(trace["dp"])) <= pump[0] * (1 + TOLERANCE):
-            out.append("pump's low limit (P_pump_min)")
+            out.append("the converter's floor, P_pump_min·(1 + pump_margin)")
         return out
     if "omega" in trace and np.nanmin(trace["omega"]) < master.OMEGA_GUARD:
         out.append("speed guard")
@@ -440,7 +440,7 @@ def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False, p0=
              pump=None):
     """c -> (passed, summary) of one product test at capacity c (FFR: in the grid, or
     with `rig` on the rig), the unit dispatched at `p0`; `pump` the pumping unit's
-    (P_pump_min, P_pump_max)."""
+    converter's bounds of absorbed power (_converter_floor)."""
     def trial(c):
         if product == "FCR-D":
             r = (fcrd_vshp(turbine_model, T_a, c, p0=p0, plant=plant) if unit == "vshp" else
@@ -463,18 +463,19 @@ def search_row(args) -> dict:
     system, product, unit, turbine_model, T_a, speed_reference, h_0 = args[:7]
     p0, mode = (tuple(args[7:]) + (master.P0, 1)[len(args[7:]):])[:2]
     plant = master.speed_plant(speed_reference, h_0)
-    pump = None
+    pump = floor = None
     if mode == master.PUMPING and unit == "vshp":
         plant += master.PUMP_PLANT
         pump = pump_limits(T_a, p0, plant)
+        floor = _converter_floor(pump)
     guess = None
     if product == "FFR" and unit != master.FIXED_PUMP:
         # The rig's capacity first; the grid search then starts there.
         rig = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant, True,
-                                       p0, pump))
+                                       p0, floor))
         guess = rig["capacity_pu"]
     res = search_capacity(trial_fn(product, unit, turbine_model, T_a, system, plant,
-                                   p0=p0, pump=pump), guess=guess)
+                                   p0=p0, pump=floor), guess=guess)
     if not res["bounded"]:
         limit = f"not reached: the unit passes at the search's top, {C_MAX:g} pu"
     else:
@@ -498,6 +499,15 @@ def search_row(args) -> dict:
 
 
 S_H_MW = 100.0
+
+
+def _converter_floor(pump) -> tuple[float, float]:
+    """The converter's bounds of absorbed power from the pump's zone (P_pump_min,
+    P_pump_max): the fraction `pump_margin` inside it, and its rating."""
+    from .pumping import pump_margin
+
+    m = pump_margin()
+    return pump[0] * (1 + m), min(pump[1] * (1 - m), CONVERTER_P_MAX)
 
 
 def pump_limits(T_a, p0, plant) -> tuple[float, float]:

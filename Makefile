@@ -129,8 +129,9 @@ paper: venv fmu
 # and T_f sweeps, the system's checks. Summary in results/grid/, figures in
 # docs/figures/grid/. About 35 + 40 minutes on a 2-core machine (the docs say what was
 # measured); GRID_JOBS runs at a time (default: cores).
-.PHONY: grid grid-subset grid-ieee14 grid-nordic44
+.PHONY: grid grid-subset grid-ieee14 grid-nordic44 grid-pump
 grid: grid-ieee14 grid-nordic44
+	$(MAKE) grid-pump
 
 grid-ieee14: venv fmu
 	$(PY) -m vshp grid study --out results/grid --figures docs/figures/grid --doc docs/grid-study.md
@@ -138,11 +139,17 @@ grid-ieee14: venv fmu
 grid-nordic44: venv fmu
 	$(PY) -m vshp grid study50 --out results/grid --figures docs/figures/grid/nordic44 --doc docs/grid-study-50hz.md
 
+# The unit pumping (docs/model.md §16) on both systems; `make grid` runs it after
+# the two studies whose pages it adds its sections to (about 30 minutes).
+grid-pump: venv fmu
+	$(PY) -m vshp grid pump --out results/grid --doc docs/grid-study.md --doc50 docs/grid-study-50hz.md
+
 # The representative subset CI runs (every unit and event once, shortened; the same
 # checks and report), into target/grid-subset/ so the committed study is untouched.
 grid-subset: venv fmu
 	$(PY) -m vshp grid study --subset --out target/grid-subset/results --figures target/grid-subset/figures --doc target/grid-subset/grid-study.md
 	$(PY) -m vshp grid study50 --subset --out target/grid-subset/results --figures target/grid-subset/figures/nordic44 --doc target/grid-subset/grid-study-50hz.md
+	$(PY) -m vshp grid pump --subset --out target/grid-subset/results --doc target/grid-subset/grid-study.md --doc50 target/grid-subset/grid-study-50hz.md
 
 # The unit in a grid (docs/model.md §12, §12a, §13; not part of `make test`,
 # whose pytest run covers the same FMU functions): the best-efficiency figure

@@ -10,6 +10,7 @@ from __future__ import annotations
 import pathlib
 import re
 
+from .. import reference_pump
 from . import conclusions, master, pumping
 from .report import METRIC_NAME, _metrics_table, f
 from .reserves import C_MAX, CONVERTER_P_MAX, FAIL_ABOVE, FFR, FCRD, S_H_MW
@@ -98,6 +99,10 @@ def trip_part(rows) -> str:
 def setup_text(system, limits) -> str:
     lo, hi = limits[min(limits)]
     m = pumping.pump_margin()
+    # A pump on the grid's frequency at the dispatch (the pump's own steady speed
+    # there): d ln P/d ln f is the characteristic's local exponent.
+    exponent = reference_pump.local_exponent(reference_pump.equilibrium_speed(-master.P_PUMP))
+    sag = exponent * -master.P_PUMP * 0.01 * S_H_MW
     t = (f"The unit pumps at {-master.P_PUMP:g} pu absorbed (VSHP `operating_mode` 2, "
          f"P_g = P_ref = {master.P_PUMP:g}): its converter keeps the absorbed power within "
          f"VSHP's P_pump_min {lo:.3f} and P_pump_max {hi:.3f} pu (the zone's speed limits "
@@ -109,9 +114,13 @@ def setup_text(system, limits) -> str:
          f"unit's bus drawing the converter's command, beside the converter at zero power "
          f"holding the bus voltage. The fixed-speed pump is the same load held at "
          f"{-master.P_PUMP:g} pu: at a fixed speed a pump absorbs the one power grid "
-         f"frequency and head set; its power follows the frequency by itself, through its "
-         f"characteristic ([model.md](model.md) §16), uncontrolled: not a reserve it can be "
-         f"paid for, and the only way for it to give power back is to trip.")
+         f"frequency and head set. A real one turns with the grid frequency, so its power "
+         f"also falls with the frequency by its characteristic's local exponent "
+         f"({exponent:.2f} at this dispatch, [model.md](model.md) §16: {sag:.1f} MW less "
+         f"per 1 % of frequency); that self-regulation is left out of this load, which "
+         f"understates the fixed-speed pump by that much. It is uncontrolled: not a "
+         f"reserve it can be set to give or be paid for, and beyond it the only way for it "
+         f"to give power back is to trip.")
     if system == pumping.IEEE14:
         t += (" In this system the unit pumping 0.9 pu is 1.8 pu more load than the unit "
               "generating 0.9 pu, which its 100 MVA slack machine cannot carry: every "

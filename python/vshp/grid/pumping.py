@@ -6,8 +6,9 @@ offers per T_a, against the same unit generating at 0.9 pu and a fixed-speed pum
 
 Pumping, the reserve up is absorbing less. Its bound is the pump's low limit
 P_pump_min (the zone's low speed limit), and how fast the speed may fall: the
-shaft's kinetic energy goes to the water, not to the grid, and the speed settles with
-a time constant of about T_a/4.
+shaft's kinetic energy goes to the water, not to the grid, and the speed settles in
+the slow mode of shaft and water column (decay time 7.5 s at h_0 = 1; docs/model.md
+§16.5).
 
 The runs are the smallest set that shows this: one T_a (6 s) in the trips, the three
 T_a in the reserve searches (the 50 Hz system, as the existing reserves), and the
@@ -29,9 +30,10 @@ IEEE14 = "ieee14"
 N44 = study50.SYSTEM
 P_GEN = -P_PUMP              # the same unit generating as much as it pumps
 T_END = 60.0                 # the trip: the system's governors have settled
-# The FFR case of the IEEE 14-bus trip: one capacity for both modes, within the
-# pump's headroom down to P_pump_min (about 0.2 pu at h_0 = 1).
-FFR_IEEE14 = 0.1
+# The FFR case of the trips: one capacity for both modes and both systems, within the
+# pump's headroom down to P_pump_min (about 0.2 pu at h_0 = 1); both systems' trips
+# fall below FFR's activation level without support.
+FFR_TRIP = 0.1
 T_AS = (6.0, 10.0, 20.0)
 STUDY = "pumping"
 
@@ -45,7 +47,7 @@ def _gen(support, system, t_end=T_END, **kw):
     return Spec("vshp", 1, support, "trip", p0=P_GEN, system=system, t_end=t_end, **kw)
 
 
-def trip_specs(system, t_end=T_END, ffr=FFR_IEEE14) -> list[Spec]:
+def trip_specs(system, t_end=T_END, ffr=FFR_TRIP) -> list[Spec]:
     """The trip with support off, droop and (`ffr` > 0) FFR, pumping and generating,
     and the fixed-speed pump."""
     specs = []
@@ -97,7 +99,7 @@ def run(full=True, jobs=1, out=None, resume=False, cases=None, specs=None) -> di
     back instead of run again."""
     t0 = time.perf_counter()
     if full:
-        all_specs = trip_specs(IEEE14) + trip_specs(N44, ffr=0.0)
+        all_specs = trip_specs(IEEE14) + trip_specs(N44)
         all_cases, T_as = reserve_cases(), T_AS
     else:
         all_specs = [_pump("droop", IEEE14, 20.0), _gen("droop", IEEE14, 20.0),

@@ -18,6 +18,9 @@ from .reserves import C_MAX, CONVERTER_P_MAX, FAIL_ABOVE, FFR, FCRD, S_H_MW
 HEADING = "## Pumping"
 BEFORE = {pumping.IEEE14: "## Set-up", pumping.N44: "## Run time"}
 CASE = {"none": "support off", "droop": "droop", "ffr": "FFR"}
+TRIP_CASES = (f"support off, droop and FFR ({pumping.FFR_TRIP * S_H_MW:g} MW in both modes, "
+              f"the converter's FFR mode at its default trigger level), the unit pumping and "
+              f"generating, and the fixed-speed pump")
 
 
 def label(r) -> str:
@@ -134,10 +137,7 @@ def ieee14_section(data) -> str:
     rows = [r for r in pumping.summary_rows(data) if r["system"] == pumping.IEEE14]
     t = f"{HEADING} (trip, T_a = {master.T_A:g} s, 0.9 pu)\n\n"
     t += setup_text(pumping.IEEE14, _limits(data))
-    t += (f"The trip of the main study's events; support off, droop and FFR "
-          f"({pumping.FFR_IEEE14 * S_H_MW:g} MW in both modes, the converter's FFR mode at "
-          f"its default trigger level), the unit pumping and generating, and the fixed-speed "
-          f"pump:\n\n")
+    t += f"The trip of the main study's events; {TRIP_CASES}:\n\n"
     t += trip_part(rows)
     t += _timing(data)
     return t
@@ -206,7 +206,7 @@ def n44_section(data) -> str:
     t = f"{HEADING} (0.9 pu)\n\n"
     t += setup_text(pumping.N44, _limits(data))
     if rows:
-        t += f"The trip (T_a = {master.T_A:g} s):\n\n" + trip_part(rows)
+        t += f"The trip (T_a = {master.T_A:g} s); {TRIP_CASES}:\n\n" + trip_part(rows)
     t += (f"Reserves while pumping, tested as above (FFR in the grid from "
           f"{FFR.f_activation_hz:g} Hz, FCR-D up on the rig with the step to "
           f"{FCRD.f_step_hz:g} Hz), the capacity searched up to {C_MAX * S_H_MW:g} MW until "

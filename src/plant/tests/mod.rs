@@ -5,17 +5,19 @@ use super::system::{self, G};
 use super::*;
 use crate::numerics::OdeSystem;
 
+const TURBINES: [TurbineModel; 4] = [
+    TurbineModel::Euler,
+    TurbineModel::Ieee,
+    TurbineModel::Hygov,
+    TurbineModel::Linearised,
+];
+
 /// Every model and penstock with both integrators. RK4 runs at 2 ms: at 5 ms
 /// the fastest lumped tanh mode of order 8 with the IEEE turbine (|lambda|
 /// about 590 1/s) lies outside RK4's stability region.
 fn structures() -> Vec<Structure> {
     let mut out = Vec::new();
-    for turbine in [
-        TurbineModel::Euler,
-        TurbineModel::Ieee,
-        TurbineModel::Hygov,
-        TurbineModel::Linearised,
-    ] {
+    for turbine in TURBINES {
         for penstock in [
             PenstockModel::Rigid,
             PenstockModel::TravellingWave,
@@ -340,12 +342,7 @@ fn tangent_matches_central_differences() {
             .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
-    for turbine in [
-        TurbineModel::Euler,
-        TurbineModel::Ieee,
-        TurbineModel::Hygov,
-        TurbineModel::Linearised,
-    ] {
+    for turbine in TURBINES {
         for penstock in [
             PenstockModel::Rigid,
             PenstockModel::LumpedTanh(1),

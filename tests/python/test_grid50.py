@@ -132,12 +132,34 @@ def test_pumping_ffr_in_the_grid_absorbs_less_for_the_hold():
     assert np.abs(dp[during] - c).max() < 0.01 * c
 
 
+def test_fixed_speed_pump_fcrd_is_its_self_regulation():
+    """The step to 49.5 Hz on the fixed-speed pump's shaft: nothing before it; at the
+    end (90 s, the water settled) its mechanical power has fallen by the closed form's
+    P_p(w_sync) - P_p(0.99 w_sync) (vshp.reference_pump), and the search's capacity
+    is at most that, a pass at it and a fail 5 % above."""
+    from vshp import reference_pump as rp
+
+    r = reserves.fcrd_fixed_pump(reserves.C_MIN)
+    t, dp = r["trace"]["t"], r["trace"]["dp"]
+    assert np.abs(dp[t < reserves.T_STEP]).max() < 1e-12
+    w = master.pump_sync_speed(master.P_PUMP)
+    expected = -master.P_PUMP - rp.steady_power(w * reserves.FCRD.f_step_hz / 50.0, 1.0)
+    assert expected > 0.03
+    assert dp[-1] == pytest.approx(expected, rel=1e-4)
+    res = reserves.search_capacity(lambda c: (reserves.fcrd_fixed_pump(c)["pass"], None))
+    assert res["pass_at_capacity"] and res["fail_above"] is True
+    assert 0.0 < res["capacity_pu"] <= expected * (1 + 1e-9)
+
+
 def test_fixed_speed_pump_offers_no_ffr_in_the_grid():
-    """Its one trip run: the frequency falls through 49.7 Hz, its power does not move,
-    so the search ends at zero."""
+    """It has no FFR mode: the run with FFR and the run without are the same run, the
+    delivered power their difference, zero, and the search ends at zero; its own
+    injection rises in that run (inertia and self-regulation) as the frequency
+    falls through 49.7 Hz."""
     row = reserves.search_row((N44, "FFR", master.FIXED_PUMP, 1, 6.0, 1, 1.0, master.P_PUMP,
                                master.PUMPING))
     assert row["capacity_mw"] == 0.0 and row["fail_above"] is True
     r = reserves.ffr_grid(master.FIXED_PUMP, 1, 6.0, reserves.C_MIN, N44, master.P_PUMP)
     assert r["criteria"]["triggered"] and not r["pass"]
     assert np.all(r["trace"]["dp"] == 0.0)
+    assert r["trace"]["natural_dp"].max() > 0.01

@@ -315,14 +315,27 @@ def pump_runs(fmu_path):
     return dict(zip(specs, batch.run_many(specs.values(), jobs=1)))
 
 
-def test_the_fixed_speed_pump_is_a_constant_load_under_the_trip(pump_runs):
+def test_the_fixed_speed_pump_follows_the_frequency_by_its_characteristic(pump_runs):
+    """The fixed-speed pump (VSHP pumping on the bus-8 GENROU's shaft): it starts at
+    its dispatch; under the trip its rotor gives up kinetic energy and its pump
+    absorbs less as the speed falls; at the end, the frequency nearly still, it
+    absorbs the steady P_p of the closed form (vshp.reference_pump) at its
+    synchronous speed times the machine's, as the speed it reports."""
+    from vshp import reference_pump as rp
+
     r = pump_runs["fixed"]
-    row = r.metrics()
-    # The frequency falls ...
+    d, row = r.data, r.metrics()
+    assert not r.stalled and row["operating_mode"] == master.PUMPING
+    assert d["P_inj"][0] == pytest.approx(master.P_PUMP, abs=1e-9)
     assert row["nadir_hz"] < 59.8
-    # ... and its absorbed power does not move: nothing for a reserve to be made of.
-    assert np.all(r.data["P_inj"] == master.P_PUMP)
-    assert row["operating_mode"] == master.PUMPING and row["energy_10s_pu_s"] == 0.0
+    # Absorbs less (a positive energy delivered), never more than its dispatch.
+    assert row["energy_10s_pu_s"] > 0.1 and d["P_inj"].min() >= master.P_PUMP - 1e-9
+    w_sync = master.pump_sync_speed(master.P_PUMP)
+    assert w_sync == pytest.approx(rp.equilibrium_speed(-master.P_PUMP), abs=0)
+    assert d["omega"][0] == pytest.approx(w_sync, abs=1e-12)
+    expected = -rp.steady_power(d["omega"][-1], 1.0)
+    assert d["P_m"][-1] == pytest.approx(expected, abs=2e-3)
+    assert d["P_inj"][-1] == pytest.approx(expected, abs=2e-3)
 
 
 def test_pumping_droop_lowers_the_absorbed_power_within_the_pumps_limits(pump_runs):

@@ -112,16 +112,6 @@ def test_capacity_search_from_a_guess_ends_on_the_same_bracket(guess):
 
 # --- Pumping: the reserve up is absorbing less (vshp.grid.pumping) -------------------
 
-def test_fixed_speed_pump_offers_no_fcrd():
-    """A constant load's power does not follow the frequency: nothing passes, and
-    the search ends at zero with a fail at its bottom."""
-    r = reserves.fcrd_fixed_pump(reserves.C_MIN)
-    assert not r["pass"] and not r["criteria"]["half_in_time"]
-    assert np.all(r["trace"]["dp"] == 0.0)
-    res = reserves.search_capacity(lambda c: (reserves.fcrd_fixed_pump(c)["pass"], None))
-    assert res["capacity_pu"] == 0.0 and res["fail_above"] is True
-
-
 def test_pump_low_limit_is_named_only_when_reached():
     """Pumping at 0.9 pu with P_pump_min 0.7: a command up by 0.2 reaches the limit,
     by 0.1 does not; the gate at g_pump (= g_max) and a speed below the guard are not
@@ -164,11 +154,13 @@ def test_pump_reserve_verdicts_compare_per_T_a():
 
     rows = [row("vshp", 2, 6.0, 15.0, -0.9), row("vshp", 1, 6.0, 10.0, 0.9),
             row("vshp", 2, 10.0, 18.0, -0.9), row("vshp", 1, 10.0, 20.0, 0.9),
-            row("pump_fixed", 2, 6.0, 0.0, -0.9)]
+            row("pump_fixed", 2, 6.0, 16.0, -0.9)]
     v = conclusions.pump_reserve_verdicts(rows)["FFR"]
     assert v["pump_more"] == 1 and v["cases"] == 2
     assert v["pump_spread_mw"] == pytest.approx(3.0) and v["gen_spread_mw"] == pytest.approx(10.0)
-    assert v["fixed_zero"] and v["bracketed"]
+    # The fixed-speed pump's 16 MW: below the pump's 18 MW at T_a 10 s only.
+    assert v["more_than_fixed"] == 1 and v["bracketed"]
+    assert [x["over_fixed_mw"] for x in v["per_T_a"]] == pytest.approx([-1.0, 2.0])
     # 20 MW of headroom (0.9 - 0.7 pu): 15 MW is 75 % of it.
     assert v["per_T_a"][0]["headroom_share"] == pytest.approx(0.75)
     assert all(x["within_headroom"] for x in v["per_T_a"])

@@ -154,7 +154,9 @@ def pump_reserve_verdicts(rows) -> dict:
     its converter's floor `P_floor` (P_pump_min, the absorbed power's low limit, with
     the converter's margin) it sells. Per product: in how many
     T_a the pump offers more than the generating unit, the spread of each over T_a,
-    whether the fixed-speed pump's is zero and every search brackets its capacity."""
+    in how many the pump offers more than the fixed-speed pump's self-regulation (its
+    capacity by the same test, which nothing in it sets), and whether every search
+    brackets its capacity."""
     out = {}
     for product in sorted({r["product"] for r in rows}):
         sel = [r for r in rows if r["product"] == product]
@@ -168,6 +170,8 @@ def pump_reserve_verdicts(rows) -> dict:
             per.append({"T_a": T_a, "pump_mw": p["capacity_mw"], "gen_mw": g["capacity_mw"],
                         "difference_mw": p["capacity_mw"] - g["capacity_mw"],
                         "headroom_mw": head_mw,
+                        "over_fixed_mw": (p["capacity_mw"] - max(r["capacity_mw"] for r in fixed)
+                                          if fixed else None),
                         "omega_min": p.get("omega_min_at_capacity"),
                         "headroom_share": p["capacity_mw"] / head_mw if head_mw > 0 else None,
                         "within_headroom": p["capacity_mw"] <= head_mw * (1 + PUMP_TOL)})
@@ -179,7 +183,8 @@ def pump_reserve_verdicts(rows) -> dict:
             "cases": len(per),
             "pump_spread_mw": spread(pump), "gen_spread_mw": spread(gen),
             "fixed_mw": [r["capacity_mw"] for r in fixed],
-            "fixed_zero": bool(fixed) and all(r["capacity_mw"] == 0.0 for r in fixed),
+            "more_than_fixed": sum(x["over_fixed_mw"] is not None and x["over_fixed_mw"] > 0
+                                   for x in per),
             "bracketed": all(r["fail_above"] is True and r["pass_at_capacity"] in (True, None)
                              for r in sel),
         }

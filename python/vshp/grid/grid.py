@@ -206,9 +206,10 @@ class Grid:
             raise ValueError("a pumping unit's load is constant power: no fault event")
         ss = system.load(andes, machine)
         system.prepare(ss, unit)
+        if p0 < 0 and system.pump_balance:
+            # A pumping unit (a converter's load, or a motor) as 2|p0| more load.
+            _balance_loads(ss, -2.0 * p0 * self._pu)
         if pump:
-            if system.pump_balance:
-                _balance_loads(ss, -2.0 * p0 * self._pu)
             ss.add("PQ", dict(idx=PUMP_LOAD, bus=system.unit_bus, p0=-p0 * self._pu, q0=0.0,
                               Vn=ss.Bus.get("Vn", system.unit_bus)))
             # The converter at zero power must absorb the reactive power its bus

@@ -12,9 +12,12 @@ bus 8, exchanging every `dt` = 20 ms (docs/grid-study.md). Three units, each rat
   permanent droop, under the GENROU at bus 8. ANDES steps with the mechanical power
   VSHP gave, extrapolated to the middle of the step; VSHP then steps on the line of
   the machine's speed from t_k to t_k+1.
-- `pump_fixed`: a fixed-speed pump at bus 8: a constant load of its absorbed power
-  (it absorbs the one power grid frequency and head set, uncontrolled: no reserve to
-  offer short of tripping).
+- `pump_fixed`: a fixed-speed pump at bus 8: the same machine pumping (VSHP.fmu in
+  pump mode with the external shaft) on a synchronous motor, the GENROU at bus 8,
+  turning at its synchronous speed `pump_sync_speed` (where it absorbs the dispatch
+  at rated frequency) times the machine's speed, as B1 couples them. Its power
+  follows the frequency by the pump's characteristic and the rotor's inertia alone:
+  uncontrolled, nothing sets it.
 
 The variable speed unit also pumps (VSHP's `operating_mode` 2, `p0` < 0: the
 absorbed power); its grid side is then a load (vshp.grid.grid.PumpLoad).
@@ -275,19 +278,6 @@ def _run_vshp(spec: Spec):
     return rec, stop, {"grid_s": t_grid, "unit_s": t_unit}
 
 
-def _run_fixed_pump(spec: Spec):
-    """The fixed-speed pump: its load held at the dispatch; the grid alone."""
-    if spec.p0 >= 0:
-        raise ValueError(f"a pump absorbs power: p0 = {spec.p0} must be negative")
-    dt, n = spec.dt, round(spec.t_end / spec.dt)
-    grid = spec.grid(PumpLoad())
-    rec = Recorder()
-    rec.add(0.0, grid.sample(), {})
-    a = time.perf_counter()
-    _grid_only(grid, rec, 0, n, dt)
-    return rec, None, {"grid_s": time.perf_counter() - a}
-
-
 def _run_b0(spec: Spec):
     dt, n = spec.dt, round(spec.t_end / spec.dt)
     par = baseline.hygov_parameters(spec.p0)
@@ -335,23 +325,49 @@ def b1_plant(spec: Spec) -> dict:
             "R_p": baseline.R_P_B1, "T_d": 0.0, **dict(spec.plant)}
 
 
+def pump_plant_fixed(spec: Spec) -> dict:
+    """VSHP as the fixed-speed pump: pump mode on the external shaft."""
+    return {"shaft_model": 2, **dict(PUMP_PLANT), **dict(spec.plant)}
+
+
+def pump_sync_speed(p0: float) -> float:
+    """The fixed-speed pump's synchronous speed (pu of VSHP's rated speed): where it
+    absorbs -p0 at rated frequency and h_0 = 1, as a pump is chosen for its duty."""
+    from ..reference_pump import equilibrium_speed
+
+    return equilibrium_speed(-p0)
+
+
 def _run_b1(spec: Spec):
+    return _run_on_machine(spec, b1_plant(spec), 1.0, "VSHP (B1)")
+
+
+def _run_fixed_pump(spec: Spec):
+    if spec.p0 >= 0:
+        raise ValueError(f"a pump absorbs power: p0 = {spec.p0} must be negative")
+    return _run_on_machine(spec, pump_plant_fixed(spec), pump_sync_speed(spec.p0),
+                           "VSHP (fixed-speed pump)")
+
+
+def _run_on_machine(spec: Spec, params: dict, w_sync: float, name: str):
+    """VSHP under the GENROU at bus 8, its shaft at `w_sync` times the machine's
+    speed."""
     dt, n = spec.dt, round(spec.t_end / spec.dt)
     grid = spec.grid(Machine(spec.T_a, "paux"))
     rec = Recorder()
     names = [k for k in PLANT_OUTPUTS]
     t_unit = t_grid = 0.0
     stop = None
-    with CoSimulation(UnitConfig().vshp_fmu, b1_plant(spec),
-                      {"P_g": spec.p0, "omega_shaft": grid.machine_speed()},
-                      tolerance=UnitConfig().tolerance, name="vshp_b1") as plant:
+    with CoSimulation(UnitConfig().vshp_fmu, params,
+                      {"P_g": spec.p0, "omega_shaft": w_sync * grid.machine_speed()},
+                      tolerance=UnitConfig().tolerance, name="vshp_machine") as plant:
         vr_w, vr_pm = plant.vr(["omega_shaft"]), plant.vr(["P_m"])
 
         def outputs():
             return dict(zip(names, map(float, plant.get(names))))
 
         if abs(grid.p0 - spec.p0) > 1e-9 or abs(outputs()["P_m"] - spec.p0) > 1e-9:
-            raise RuntimeError(f"B1 does not start at its dispatch {spec.p0}")
+            raise RuntimeError(f"{name} does not start at its dispatch {spec.p0}")
         rec.add(0.0, grid.sample(), outputs())
         w0 = grid.machine_speed()
         k = 0
@@ -365,9 +381,9 @@ def _run_b1(spec: Spec):
             grid.step(t + dt)
             c = time.perf_counter()
             w1 = grid.machine_speed()
-            plant.fmu.setReal(vr_w, [w0])
-            plant.fmu.setRealInputDerivatives(vr_w, [1], [(w1 - w0) / dt])
-            last = step_or_discard(plant.fmu, t, dt, "VSHP (B1)")
+            plant.fmu.setReal(vr_w, [w_sync * w0])
+            plant.fmu.setRealInputDerivatives(vr_w, [1], [w_sync * (w1 - w0) / dt])
+            last = step_or_discard(plant.fmu, t, dt, name)
             if last is not None:
                 stop = Stop("VSHP", last, plant.fmu.log_text())
                 k += 1

@@ -2,7 +2,7 @@
 "Pumping"): VSHP in pump mode (`operating_mode` 2) absorbing 0.9 pu, under the
 generator trip with droop and with FFR, and the largest FFR and FCR-D capacity it
 offers per T_a, against the same unit generating at 0.9 pu and a fixed-speed pump
-(a constant load of 0.9 pu at the bus).
+(the same machine pumping 0.9 pu on a synchronous motor, vshp.grid.master).
 
 Pumping, the reserve up is absorbing less. Its bound is the pump's low limit
 P_pump_min (the zone's low speed limit), and how fast the speed may fall: the
@@ -61,7 +61,8 @@ def trip_specs(system, t_end=T_END, ffr=FFR_TRIP) -> list[Spec]:
 
 def reserve_cases(T_as=T_AS, products=reserves.PRODUCTS) -> list[tuple]:
     """(search_row's case) per product and T_a: the unit pumping and generating; the
-    fixed-speed pump once per product (a constant load has no T_a)."""
+    fixed-speed pump once per product (its FCR-D response, of the mechanical power,
+    does not depend on T_a, and it has no FFR)."""
     cases = []
     for product in products:
         for T_a in T_as:

@@ -25,7 +25,7 @@ TRIP_CASES = (f"support off, droop and FFR ({pumping.FFR_TRIP * S_H_MW:g} MW in 
 
 def label(r) -> str:
     if r["unit"] == master.FIXED_PUMP:
-        return "fixed-speed pump (constant load)"
+        return "fixed-speed pump"
     mode = "pumping" if r["operating_mode"] == master.PUMPING else "generating"
     ffr = f" {r['ffr_capacity_pu'] * S_H_MW:g} MW" if r.get("ffr_capacity_pu") else ""
     return f"VSHP {r['turbine']} {mode} {abs(r['p0']):g}, {CASE[r['case']]}{ffr}"
@@ -104,7 +104,8 @@ def setup_text(system, limits) -> str:
     m = pumping.pump_margin()
     # A pump on the grid's frequency at the dispatch (the pump's own steady speed
     # there): d ln P/d ln f is the characteristic's local exponent.
-    exponent = reference_pump.local_exponent(reference_pump.equilibrium_speed(-master.P_PUMP))
+    w_sync = master.pump_sync_speed(master.P_PUMP)
+    exponent = reference_pump.local_exponent(w_sync)
     sag = exponent * -master.P_PUMP * 0.01 * S_H_MW
     t = (f"The unit pumps at {-master.P_PUMP:g} pu absorbed (VSHP `operating_mode` 2, "
          f"P_g = P_ref = {master.P_PUMP:g}): its converter keeps the absorbed power within "
@@ -115,15 +116,15 @@ def setup_text(system, limits) -> str:
          f"converter model (REECA1) cannot absorb active power (its active-current floor is "
          f"a constant 0), so the pumping unit's grid side is a constant-power load at the "
          f"unit's bus drawing the converter's command, beside the converter at zero power "
-         f"holding the bus voltage. The fixed-speed pump is the same load held at "
-         f"{-master.P_PUMP:g} pu: at a fixed speed a pump absorbs the one power grid "
-         f"frequency and head set. A real one turns with the grid frequency, so its power "
-         f"also falls with the frequency by its characteristic's local exponent "
-         f"({exponent:.2f} at this dispatch, [model.md](model.md) §16: {sag:.1f} MW less "
-         f"per 1 % of frequency); that self-regulation is left out of this load, which "
-         f"understates the fixed-speed pump by that much. It is uncontrolled: not a "
-         f"reserve it can be set to give or be paid for, and beyond it the only way for it "
-         f"to give power back is to trip.")
+         f"holding the bus voltage. The fixed-speed pump is the same machine pumping on "
+         f"a synchronous motor (VSHP in pump mode, its shaft at the GENROU's speed times "
+         f"its synchronous speed {w_sync:.4f}, where it absorbs {-master.P_PUMP:g} pu at "
+         f"rated frequency and h_0 = 1; the GENROU's M = T_a), coupled as B1 is: its "
+         f"power follows the frequency by the rotor's inertia and by the characteristic "
+         f"(local exponent {exponent:.2f} at this dispatch, [model.md](model.md) §16: "
+         f"{sag:.1f} MW less per 1 % of frequency once the water has followed). Nothing "
+         f"in it is set: that response is its self-regulation, the same in every run, "
+         f"and beyond it the only way for it to give power back is to trip.")
     if system == pumping.IEEE14:
         t += (" In this system the unit pumping 0.9 pu is 1.8 pu more load than the unit "
               "generating 0.9 pu, which its 100 MVA slack machine cannot carry: every "
@@ -165,13 +166,13 @@ def reserve_table(rows) -> str:
          "| trials |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         if r["unit"] == master.FIXED_PUMP:
-            name, ta = "fixed-speed pump (constant load)", "any"
+            name = "fixed-speed pump"
         else:
             mode = "pumping" if r["operating_mode"] == master.PUMPING else "generating"
-            name, ta = f"VSHP {r['turbine']} {mode}", f"{r['T_a']:g}"
+            name = f"VSHP {r['turbine']} {mode}"
         head = ("–" if r.get("P_floor") is None else
                 f"{(-r['p0'] - r['P_floor']) * S_H_MW:.1f}")
-        t += (f"| {r['product']} | {ta} | {name} | {r['p0']:+g} | {r['capacity_mw']:.1f} | "
+        t += (f"| {r['product']} | {r['T_a']:g} | {name} | {r['p0']:+g} | {r['capacity_mw']:.1f} | "
               f"{head} | {f(r.get('omega_min_at_capacity'), 4)}, "
               f"{f(r.get('omega_end_at_capacity'), 4)} | {_yes(r['pass_at_capacity'])} | "
               f"{_yes(r['fail_above'])} | "
@@ -192,9 +193,10 @@ def reserve_lines(rows) -> str:
         t += (f"- {product}: {per}. Pumping offers more than generating in {v['pump_more']} "
               f"of {v['cases']} T_a; over T_a 6-20 s the pumping unit's capacity spans "
               f"{f(v['pump_spread_mw'], 1)} MW, the generating unit's "
-              f"{f(v['gen_spread_mw'], 1)} MW; the fixed-speed pump's: "
-              f"{', '.join(f'{c:.1f}' for c in v['fixed_mw']) or '–'} MW (zero: "
-              f"{_yes(v['fixed_zero'])}); within the headroom in every T_a: "
+              f"{f(v['gen_spread_mw'], 1)} MW; the fixed-speed pump's by the same "
+              f"test: {', '.join(f'{c:.1f}' for c in v['fixed_mw']) or '–'} "
+              f"MW, less than the pumping unit's in {v['more_than_fixed']} of {v['cases']} "
+              f"T_a; within the headroom in every T_a: "
               f"{_yes(all(x['within_headroom'] for x in v['per_T_a']))}; every search "
               f"brackets its capacity: {_yes(v['bracketed'])}.\n")
     return t
@@ -215,7 +217,11 @@ def n44_section(data) -> str:
           f"floor P_pump_min·(1 + pump_margin). The "
           f"speed guard is off and the FCR-D criterion on it with it (the zone's speed limits "
           f"stop the run instead: a stall fails the test); the shaft's kinetic energy flows to "
-          f"the water as the speed falls, so the grid sees the command, not the shaft.\n\n")
+          f"the water as the speed falls, so the grid sees the command, not the shaft. The "
+          f"fixed-speed pump by the same tests: FFR's delivered power is the run with FFR "
+          f"minus the run without, for it the same run, so zero; FCR-D's is the response of "
+          f"its mechanical power to the step imposed on its shaft (as the conventional "
+          f"unit's), which is its self-regulation.\n\n")
     t += reserve_table(res) + "\n" + reserve_lines(res) + "\n"
     t += _timing(data)
     return t

@@ -256,12 +256,33 @@ def fcrd_vshp(turbine_model, T_a, capacity, p0=master.P0, plant=(), dt=master.DT
     return {"trace": trace, **_stop_fields(stop), **verdict}
 
 
-def fcrd_fixed_pump(capacity, dt=master.DT) -> dict:
-    """The fixed-speed pump's FCR-D step test: a constant load's absorbed power does
-    not depend on the frequency imposed, so the delivered power is zero throughout."""
-    t = np.arange(0.0, T_STEP + FCRD_TEST_S + 1e-9, dt)
-    trace = {"t": t, "dp": np.zeros_like(t)}
-    return {"trace": trace, "stalled": False, **check_fcrd(t, trace["dp"], capacity, T_STEP)}
+def fcrd_fixed_pump(capacity, p0=master.P_PUMP, dt=master.DT) -> dict:
+    """The fixed-speed pump's FCR-D step test: the frequency step imposed on its
+    shaft (master's fixed-speed pump: VSHP pumping, external shaft at the synchronous
+    speed times the frequency); the delivered power is its mechanical power's change,
+    as B0's (the rotor's kinetic energy is not counted). Nothing sets it: the same
+    response whatever the capacity, its self-regulation."""
+    t, dp = _fixed_pump_step(p0, dt)
+    trace = {"t": t, "dp": dp}
+    return {"trace": trace, "stalled": False, **check_fcrd(t, dp, capacity, T_STEP)}
+
+
+@functools.lru_cache(maxsize=None)
+def _fixed_pump_step(p0, dt):
+    from ..fmu import CoSimulation
+    from .unit import UnitConfig
+
+    spec = master.Spec(master.FIXED_PUMP, p0=p0)
+    w_sync = master.pump_sync_speed(p0)
+    f_step = FCRD.f_step_hz / F_N50
+    n = round((T_STEP + FCRD_TEST_S) / dt)
+    with CoSimulation(UnitConfig().vshp_fmu, master.pump_plant_fixed(spec),
+                      {"P_g": p0, "omega_shaft": w_sync}, tolerance=UnitConfig().tolerance,
+                      name="fixed_pump_rig") as plant:
+        run = plant.run(["P_m"], n * dt, dt, events={T_STEP: {"omega_shaft": w_sync * f_step}})
+    if run.discarded:
+        raise RuntimeError(f"the fixed-speed pump's FCR-D step stopped: {run.messages}")
+    return run.time, run.values["P_m"] - p0
 
 
 def fcrd_b0(capacity, p0=master.P0, dt=0.01) -> dict:
@@ -371,14 +392,16 @@ def ffr_grid(unit, turbine_model, T_a, capacity, system, p0=master.P0, plant=())
 
 
 def ffr_fixed_pump(spec, capacity) -> dict:
-    """The fixed-speed pump's FFR in the grid: it has no reserve mode, so its one trip
-    run is both runs of the test; the delivered power is its injection's change from
-    the start of that run (a constant load: zero)."""
+    """The fixed-speed pump's FFR in the grid: it has no reserve mode, so the run with
+    FFR and the run without are the same run, and the delivered power, their
+    difference as for every unit, is zero; the trace keeps the run's own injection
+    change (its inertia and self-regulation) beside it."""
     r = _reference_run(spec)
     d, f_n = r.data, spec.grid_system().f_n
-    dp = d["P_inj"] - d["P_inj"][0]
+    dp = np.zeros_like(d["P_inj"])    # the run with FFR is the run without
     verdict = check_ffr(d["t"], d["f_bus8"] * f_n, dp, capacity, d["f_coi"] * f_n)
-    trace = {"t": d["t"], "dp": dp, "f_coi_hz": d["f_coi"] * f_n}
+    trace = {"t": d["t"], "dp": dp, "natural_dp": d["P_inj"] - d["P_inj"][0],
+             "f_coi_hz": d["f_coi"] * f_n}
     return {"trace": trace, "stalled": False, **verdict}
 
 
@@ -444,13 +467,14 @@ def trial_fn(product, unit, turbine_model, T_a, system, plant=(), rig=False, p0=
     def trial(c):
         if product == "FCR-D":
             r = (fcrd_vshp(turbine_model, T_a, c, p0=p0, plant=plant) if unit == "vshp" else
-                 fcrd_fixed_pump(c) if unit == master.FIXED_PUMP else fcrd_b0(c))
+                 fcrd_fixed_pump(c, p0) if unit == master.FIXED_PUMP else fcrd_b0(c))
             t_demand = T_STEP
         else:
             r = (ffr_rig if rig else ffr_grid)(unit, turbine_model, T_a, c, system, p0=p0,
                                                plant=plant)
             t_demand = r["t_crossing_s"] or 0.0
-        r["limits"] = (["a constant load: its power does not follow the frequency"]
+        r["limits"] = (["no controller: its power follows the frequency by the pump's "
+                        "characteristic alone"]
                        if unit == master.FIXED_PUMP else
                        active_limits(r["trace"], c, p0, t_demand, pump))
         return r["pass"], {**_summary(r), "trace": _thin(r["trace"])}
